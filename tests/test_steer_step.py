@@ -23,18 +23,21 @@ def test_step_steer_against_paper(result):
     rise that gives the paper's 112 deg/s front wheel yaw velocity) and released to the
     balance controller. Within 25 % of the paper: front slip 2.2 deg, front slip force
     130 N, front camber 2.9 deg and its 17 N, the works 8.4 J / 7.7 J in the paper's measure
-    (force times wheel yaw rate), the bicycle's 40 deg/s yaw rate and the rear tyre's
-    62 N/deg. Missed, asserted as what the model gives: the camber share (0.22 against 0.16)
-    and the rear camber (2.5 deg against 4 deg), see the README table."""
+    (the whole lateral force times the wheel yaw rate), camber 16 % of the total work (the
+    camber force's additive part of that power, both tyres), the bicycle's 40 deg/s yaw rate
+    and the rear tyre's 62 N/deg. Missed, asserted as what the model gives: the rear camber
+    (2.5 deg against 4 deg), see the README table."""
     s = result.summary
     for key in ("front_slip_peak_deg", "front_lateral_force_peak_n", "front_camber_peak_deg",
                 "front_camber_force_peak_n", "work_front_j", "work_rear_j",
-                "yaw_rate_peak_deg_s", "rear_cornering_n_per_deg",
+                "camber_work_share", "yaw_rate_peak_deg_s", "rear_cornering_n_per_deg",
                 "front_wheel_yaw_rate_peak_deg_s"):
         assert s[key] == pytest.approx(PAPER_VALUES[key], rel=0.25), (key, s[key])
-    # The misses: camber share above the paper's 16 % but below a third (camber stiffness
-    # 1 per rad of load against 10.9 for slip), rear camber (the roll) smaller than 4 deg.
-    assert 0.16 < s["camber_work_share"] < 0.3
+    # The slip and camber parts add up to each tyre's work (the paper's 84 % + 16 %).
+    for wheel in ("front", "rear"):
+        assert (s[f"{wheel}_slip_work_j"] + s[f"{wheel}_camber_work_j"]
+                == pytest.approx(s[f"work_{wheel}_j"], rel=1e-9))
+    # The miss: the rear camber (the roll) smaller than the paper's 4 deg.
     assert 1.5 < s["rear_camber_peak_deg"] < 4.0
     # The camber force obeys the tangent rule the paper's 17 N at 2.9 deg implies.
     assert s["front_camber_force_peak_n"] / s["front_camber_peak_deg"] == pytest.approx(

@@ -15,7 +15,8 @@ Interpretation of the paper's words (§6.5-6.6; the README's step-steer section)
   the steer goes to 4 deg and the bicycle's steer/roll responses (here the balance
   controller's) take over.
 - The step's rise is not instantaneous: the paper's front wheel yaw velocity peaks at
-  112 deg/s, which a steer reaching 4 deg in ``rise_s`` = 0.1 s reproduces (114 deg/s);
+  112 deg/s, which a servo command reaching 4 deg in ``rise_s`` = 0.1 s reproduces
+  (114 deg/s; the steer itself lags the command and is at 3.2 deg when the servo lets go);
   the bicycle's yaw rate then peaks at 46 deg/s, the paper's "yaw rate of 40 deg/s" being
   V delta cos(lambda) / w = 42 deg/s, the kinematic yaw rate of a 4 deg steer.
 - The paper's "power transferred from forward to lateral propulsion" is the lateral force
@@ -24,13 +25,29 @@ Interpretation of the paper's words (§6.5-6.6; the README's step-steer section)
   peaks at 130 N x 0.43 m/s = 55 W. So ``work_front_j``/``work_rear_j`` integrate
   |F_y omega_z| (force times the wheel's yaw rate, N rad/s: the paper's measure) and
   ``work_front_physical_j``/``work_rear_physical_j`` the true power |F_y V_y|.
+- F_y in that power is the tyre's whole lateral force, slip part + camber part (the paper's
+  eq. 4, F_y = C_alpha alpha + C_gamma gamma, the camber force "additive to the slip induced
+  lateral force while the tyre model relationships remain linear"), and the paper's "as a
+  proportion of total forward-to-lateral work-done, camber force contributed 16 % compared
+  to the slip force contribution of 84 %" splits that work into two parts that add up to
+  it: each part's power is F_part omega_z sgn(F_y omega_z), and ``camber_work_share`` is
+  the camber parts of both tyres over the total work of both. While the bicycle leans out
+  of the step (roll to the left, the slip force to the right) the camber force pulls
+  against the slip force and its part is negative: it lowers F_y and the transfer.
+  Integrating each part's |F_part omega_z| on its own and summing them (this module's
+  earlier reading) counts that opposing camber force as transfer as well: it gave a camber
+  share of 22 % of works 8 % (front) and 15 % (rear) above the lateral force's.
 
 Recorded every step for both tyres: slip angle, camber, the lateral force's slip and camber
 parts, aligning moment, vertical load, the lateral slip velocity V_y of the contact and the
 wheel's heading (from its contact's forward direction), whose rate is the wheel yaw velocity.
 
 Assumptions (the paper's bicycle is not fully published): the model ``paper59`` (its 72 deg
-head angle, 0.99 m wheelbase, 0.056 m trail, 338 N front load; 79 kg), the paper's tyre
+head angle, 0.99 m wheelbase, 0.056 m trail, 338 N front load; 79 kg; its rider centre of
+mass height and roll inertias are close to a de Leva (1996) 70 kg rider on the size-59 road
+bicycle, ``road59``: 1.05 against 1.09 m, IBxx 8.0 against 8.4 kg m^2, and that lumped
+model, moved to the paper's 338 N front load, rolls 2.6 deg instead of 2.5, so the rear
+camber's miss is not the assumed masses), the paper's tyre
 (C_alpha = 3680 N/rad at 338 N, relaxation length 0.25 m, camber stiffness 1 per rad, the
 lateral stiffnesses at the static load as the paper's §6.4), a rolling start at 11.1 m/s one
 second before the step instead of the run-up from rest, and the step's rise time above.
@@ -64,8 +81,8 @@ camber, the 40 deg/s yaw rate of the step, the front wheel's 112 deg/s yaw veloc
 228 W peak power are from the same section)."""
 
 RISE_S = 0.1
-"""Rise time of the step (s): the steer reaches 4 deg in 0.1 s, which makes the front wheel's
-yaw velocity peak at the paper's 112 deg/s (see the module docstring)."""
+"""Rise time of the step (s): the servo's command reaches 4 deg in 0.1 s, which makes the front
+wheel's yaw velocity peak at the paper's 112 deg/s (see the module docstring)."""
 HOLD_S = 0.0
 """Hold time of the step (s): none, the balance controller takes over at 4 deg (a held 4 deg
 steer capsizes the bicycle outwards)."""
@@ -129,17 +146,27 @@ def _row(plant: Any, rig: Any, steer_torque: float) -> dict[str, float]:
 
 
 def add_powers(frame: pd.DataFrame, dt: float) -> None:
-    """Add each wheel's yaw velocity omega_z (the rate of its heading, rad/s) and the
-    forward-to-lateral powers: the paper's |F omega_z| (``{wheel}_slip_power``,
-    ``{wheel}_camber_power``, N rad/s) and the mechanical |F V_y| (``..._physical``, W)."""
+    """Add each wheel's yaw velocity omega_z (the rate of its heading, rad/s) and its
+    forward-to-lateral power: the paper's |F_y omega_z| (``{wheel}_power``, N rad/s, F_y the
+    tyre's whole lateral force, slip part + camber part) and the mechanical |F_y V_y|
+    (``{wheel}_power_physical``, W).
+
+    Each power is split additively into what its slip and camber forces contribute
+    (``{wheel}_slip_power``, ``{wheel}_camber_power`` and their ``_physical`` twins):
+    F_part omega_z sgn(F_y omega_z), so slip + camber = the power at every instant. A part
+    pulling against the other (camber force opposing the slip force, as when the bicycle
+    leans out of the step) counts negative: it reduces the transfer, as it reduces F_y."""
     for wheel in ("front", "rear"):
         yaw_rate = np.gradient(np.unwrap(frame[f"{wheel}_heading"].to_numpy()), dt)
         frame[f"{wheel}_yaw_rate"] = yaw_rate
         v_y = frame[f"{wheel}_lateral_slip_velocity"].to_numpy()
-        for part in ("slip", "camber"):
-            force = frame[f"{wheel}_{part}_force"].to_numpy()
-            frame[f"{wheel}_{part}_power"] = np.abs(force * yaw_rate)
-            frame[f"{wheel}_{part}_power_physical"] = np.abs(force * v_y)
+        lateral = frame[f"{wheel}_lateral_force"].to_numpy()
+        for suffix, velocity in (("", yaw_rate), ("_physical", v_y)):
+            power = lateral * velocity
+            frame[f"{wheel}_power{suffix}"] = np.abs(power)
+            for part in ("slip", "camber"):
+                force = frame[f"{wheel}_{part}_force"].to_numpy()
+                frame[f"{wheel}_{part}_power{suffix}"] = force * velocity * np.sign(power)
 
 
 def steer_step(model: Model | str = "paper59", *, speed: float = 11.1,
@@ -201,9 +228,13 @@ def summarise(frame: pd.DataFrame, step_time: float, dt: float) -> dict[str, flo
     """Peaks (from the step on) and works of the step steer, the issue's JSON fields.
 
     Peaks are of absolute values; works are the time integrals from the step to the end of
-    the paper's |F omega_z| (``work_*_j``) and of the mechanical |F V_y|
-    (``work_*_physical_j``); ``camber_work_share`` = camber work / (slip + camber work) of
-    both tyres, in the paper's measure (``camber_work_share_physical`` in the other).
+    the paper's |F_y omega_z| (``work_*_j``) and of the mechanical |F_y V_y|
+    (``work_*_physical_j``), F_y the whole lateral force; ``*_slip_work*_j`` and
+    ``*_camber_work*_j`` are the parts' additive contributions (see ``add_powers``; they sum
+    to the work) and ``camber_work_share`` = the camber contributions of both tyres / the
+    total work of both (the paper's "as a proportion of total forward-to-lateral work-done,
+    camber force contributed 16 % compared to the slip force contribution of 84 %"), in the
+    paper's measure (``camber_work_share_physical`` in the other).
     """
     after = frame[frame.time >= step_time]
     out: dict[str, float] = {}
@@ -217,14 +248,13 @@ def summarise(frame: pd.DataFrame, step_time: float, dt: float) -> dict[str, flo
             after[f"{wheel}_aligning_moment"].abs().max())
         out[f"{wheel}_wheel_yaw_rate_peak_deg_s"] = math.degrees(
             float(after[f"{wheel}_yaw_rate"].abs().max()))
-        out[f"{wheel}_power_peak_w"] = float(
-            (after[f"{wheel}_slip_power"] + after[f"{wheel}_camber_power"]).max())
+        out[f"{wheel}_power_peak_w"] = float(after[f"{wheel}_power"].max())
         for suffix in ("", "_physical"):
-            slip_work = float(after[f"{wheel}_slip_power{suffix}"].sum() * dt)
-            camber_work = float(after[f"{wheel}_camber_power{suffix}"].sum() * dt)
-            out[f"{wheel}_slip_work{suffix}_j"] = slip_work
-            out[f"{wheel}_camber_work{suffix}_j"] = camber_work
-            out[f"work_{wheel}{suffix}_j"] = slip_work + camber_work
+            out[f"{wheel}_slip_work{suffix}_j"] = float(
+                after[f"{wheel}_slip_power{suffix}"].sum() * dt)
+            out[f"{wheel}_camber_work{suffix}_j"] = float(
+                after[f"{wheel}_camber_power{suffix}"].sum() * dt)
+            out[f"work_{wheel}{suffix}_j"] = float(after[f"{wheel}_power{suffix}"].sum() * dt)
     for suffix in ("", "_physical"):
         total = out[f"work_front{suffix}_j"] + out[f"work_rear{suffix}_j"]
         camber = out[f"front_camber_work{suffix}_j"] + out[f"rear_camber_work{suffix}_j"]
@@ -264,9 +294,10 @@ def plot_steer_step(result: SteerStepResult, path: str) -> None:
         ax.legend(loc="best", fontsize=8)
     ax = axes[2, 1]
     for wheel, style in (("front", "-"), ("rear", "--")):
-        ax.plot(f.time, f[f"{wheel}_slip_power"], style, label=f"{wheel} slip")
-        ax.plot(f.time, f[f"{wheel}_camber_power"], style, alpha=0.6, label=f"{wheel} camber")
-    ax.set_ylabel("F_y x wheel yaw rate (paper's power, W)")
+        ax.plot(f.time, f[f"{wheel}_power"], style, label=f"{wheel}")
+        ax.plot(f.time, f[f"{wheel}_camber_power"], style, alpha=0.6,
+                label=f"{wheel}, camber part")
+    ax.set_ylabel("|F_y x wheel yaw rate| (paper's power, W)")
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     for ax in axes[2]:
