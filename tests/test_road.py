@@ -99,48 +99,48 @@ def test_rides_two_km_of_30_m_bends():
 
 
 @pytest.mark.slow
-def test_rides_bends_held_at_8_mps():
-    """Issue 4: the bends at exactly 8 m/s (speed held by drive and brake at the rear hub):
-    no fall, lateral RMS < 0.2 m (measured 0.16 m), speed within 2 % of 8 m/s."""
-    result = ride_course("benchmark", bends_course(), power=0.0, target_speed=8.0, speed=8.0,
+@pytest.mark.parametrize("speed, rms_limit", [(8.0, 0.06), (15.0, 0.15)])
+def test_rides_bends_held_at_8_and_15_mps(speed, rms_limit):
+    """Issue 4: the 2 km of 30 m bends at a held 8 and 15 m/s (drive and brake at the rear hub)
+    with the default path follower (LQR designs on the tyre plant about its steady turns,
+    ``workbench.turn_follower``): no fall, lateral tracking RMS below the issue's 0.2 m
+    (measured 0.03 m at 8 m/s and 0.10 m at 15 m/s, asserted with half as much again), the
+    steady lean of a 30 m bend reached (atan(v^2 / (g R)): 12 deg and 37 deg), speed held."""
+    result = ride_course("benchmark", bends_course(), power=0.0, target_speed=speed,
+                         speed=speed, dt=0.008)
+    frame = result.frame
+    assert result.status == "finished", result.reason
+    rms = math.sqrt(float((frame.lateral_error.dropna() ** 2).mean()))
+    assert rms < rms_limit
+    steady_lean = math.degrees(math.atan(speed**2 / (9.81 * 30.0)))
+    assert np.degrees(frame.roll.abs().max()) > steady_lean
+    assert frame.speed[frame.time > 1.0].min() > 0.97 * speed
+    assert result.time_s == pytest.approx(2000.0 / speed, rel=0.01)
+
+
+@pytest.mark.slow
+def test_rides_bends_at_11_mps_on_the_road_bicycle_with_rider():
+    """The same course at 11.5 m/s on ``road59`` (16 bodies, frame and wheel flex, the 70 kg
+    rider): the follower designs itself on that plant; RMS below 0.2 m (measured 0.05 m)."""
+    result = ride_course("road59", bends_course(), power=0.0, target_speed=11.5, speed=11.5,
                          dt=0.008)
-    frame = result.frame
     assert result.status == "finished", result.reason
-    assert math.sqrt(float((frame.lateral_error.dropna() ** 2).mean())) < 0.2
-    assert frame.speed.min() > 7.84 and frame.speed.max() < 8.16
-    assert result.time_s == pytest.approx(2000.0 / 8.0, rel=0.01)
+    assert math.sqrt(float((result.frame.lateral_error.dropna() ** 2).mean())) < 0.1
 
 
 @pytest.mark.slow
-def test_rides_bends_held_at_15_mps():
-    """Issue 4 at 15 m/s: a steady 37 deg lean, atan(v^2 / (g R)), in the 30 m bends. With the
-    fast-riding LQR scales, preview and integral limit and the large-lean steady turn the
-    bicycle rides the 2 km without falling, leaning past 35 deg; the tracking RMS is 0.41 m
-    (0.53 m before the steer-rate-weighted scales), short of the issue's 0.2 m (README: each
-    bend is entered late and the lean overshoots), asserted as < 0.5 m."""
-    from workbench.controllers import (HIGH_SPEED_INTEGRAL_LIMIT, HIGH_SPEED_PATH_WEIGHTS,
-                                       HIGH_SPEED_PREVIEW_TIME)
-
+def test_upright_designed_follower_falls_at_15_mps():
+    """Why the follower is designed about steady turns: the upright-model follower
+    (``follower="upright"``) at 15 m/s falls in the first bend (about 270 m in)."""
     result = ride_course("benchmark", bends_course(), power=0.0, target_speed=15.0,
-                         speed=15.0, dt=0.005, path_weights=HIGH_SPEED_PATH_WEIGHTS,
-                         leaned_turn=True, preview_time=HIGH_SPEED_PREVIEW_TIME,
-                         integral_limit=HIGH_SPEED_INTEGRAL_LIMIT)
-    frame = result.frame
-    assert result.status == "finished", result.reason
-    assert 0.2 < math.sqrt(float((frame.lateral_error.dropna() ** 2).mean())) < 0.5
-    assert np.degrees(frame.roll.abs().max()) > 35.0
-    assert frame.speed[frame.time > 1.0].min() > 14.0
-    assert result.time_s == pytest.approx(2000.0 / 15.0, rel=0.01)
-
-
-@pytest.mark.slow
-def test_upright_tuned_follower_falls_at_15_mps():
-    """Why the fast-riding scales exist: the upright-running follower at 15 m/s falls in the
-    first bend (about 270 m in)."""
-    result = ride_course("benchmark", bends_course(), power=0.0, target_speed=15.0,
-                         speed=15.0, dt=0.005, max_time=30.0)
+                         speed=15.0, dt=0.005, max_time=30.0, follower="upright")
     assert result.status == "fallen"
     assert 250.0 < result.distance_m < 400.0
+
+
+def test_unknown_follower_is_named():
+    with pytest.raises(ModelError, match="follower"):
+        road_rig("benchmark", power=0.0, course=bends_course(), follower="magic")
 
 
 def test_speed_hold_rejects_bad_target():

@@ -31,6 +31,7 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import solve_continuous_are
+from scipy.ndimage import gaussian_filter1d
 
 from .coordinates import world_roll_steer_to_benchmark
 from .errors import ModelError
@@ -147,7 +148,8 @@ class BalanceController:
 @dataclass
 class TrackPoint:
     """The projection of a point onto a path: distance along it, lateral offset (positive to
-    the left of the path), the path's heading (rad from +x, counter-clockwise) and curvature."""
+    the left of the path), the path's heading (rad from +x, counter-clockwise, interpolated
+    along the path: a polyline's segment headings step at every vertex) and curvature."""
 
     distance: float
     lateral_offset: float
@@ -155,15 +157,43 @@ class TrackPoint:
     curvature: float
 
 
+TRACK_SMOOTHING_M = 2.0
+"""Standard deviation (m of distance) of the Gaussian smoothing of a track's x, y before its
+heading and curvature are taken (``polyline_heading_curvature``)."""
+
+
+def polyline_heading_curvature(distance: NDArray[np.float64], x: NDArray[np.float64],
+                               y: NDArray[np.float64], smoothing_m: float
+                               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Heading psi = atan2(y', x') (unwrapped) and curvature kappa = dpsi/ds of a polyline
+    sampled at ``distance``, after a Gaussian smoothing of x, y of ``smoothing_m`` metres.
+
+    A follower must steer by the heading and curvature of the line its lateral error is
+    measured from: a course's own heading and curvature (``workbench.course``) come from x, y
+    smoothed over 10 m, a line that cuts a 30 m bend's corners by decimetres. A short
+    smoothing keeps the two within millimetres (the offset of a smoothed arc is about
+    sigma^2 kappa / 2) and still steadies the curvature of a noisy GPS track.
+    """
+    spacing = float(np.median(np.diff(distance)))
+    sigma = smoothing_m / spacing
+    x_s = gaussian_filter1d(x, sigma, mode="nearest")
+    y_s = gaussian_filter1d(y, sigma, mode="nearest")
+    heading = np.unwrap(np.arctan2(np.gradient(y_s, distance), np.gradient(x_s, distance)))
+    return heading, np.gradient(heading, distance)
+
+
 class Track:
     """A path as a polyline (x, y; heading; curvature; distance) with fast projection.
 
     ``path`` is any object with arrays ``distance``, ``x``, ``y``, ``heading`` and
     ``curvature`` (a ``workbench.course.Course``); ``origin`` is subtracted from x, y so the
-    track lives in the plant's world frame.
+    track lives in the plant's world frame. With five points or more the heading and
+    curvature are taken from the polyline itself (``polyline_heading_curvature`` with
+    ``smoothing_m``), so that they describe the line the lateral offset is measured from.
     """
 
-    def __init__(self, path: Any, origin: ArrayLike = (0.0, 0.0)) -> None:
+    def __init__(self, path: Any, origin: ArrayLike = (0.0, 0.0), *,
+                 smoothing_m: float = TRACK_SMOOTHING_M) -> None:
         try:
             arrays = [np.asarray(getattr(path, name), dtype=float)
                       for name in ("distance", "x", "y", "heading", "curvature")]
@@ -176,6 +206,9 @@ class Track:
                              value=self.distance.size)
         origin = np.asarray(origin, dtype=float)
         self.x, self.y = x - origin[0], y - origin[1]
+        if self.distance.size >= 5 and smoothing_m > 0.0:
+            self.heading, self.curvature = polyline_heading_curvature(
+                self.distance, self.x, self.y, smoothing_m)
         self.segment = np.stack([np.diff(self.x), np.diff(self.y)], axis=1)
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.length = float(self.distance[-1])
@@ -205,7 +238,7 @@ class Track:
         distance = float(self.distance[i] + fraction * (self.distance[i + 1]
                                                         - self.distance[i]))
         return TrackPoint(distance=distance, lateral_offset=float(lateral),
-                          heading=math.atan2(seg_y, seg_x),
+                          heading=float(np.interp(distance, self.distance, self.heading)),
                           curvature=self.curvature_at(distance))
 
     def curvature_at(self, distance: float) -> float:
@@ -248,8 +281,7 @@ def path_state_space(parameters: BenchmarkParameters, m: LinearMatrices, speed: 
 
 
 def steady_turn_for_curvature(parameters: BenchmarkParameters, m: LinearMatrices,
-                              speed: float, curvature: float, *, leaned: bool = False
-                              ) -> tuple[float, float, float]:
+                              speed: float, curvature: float) -> tuple[float, float, float]:
     """(roll, steer, steer torque) of a steady turn of path ``curvature`` (1/m, world sign:
     positive turning left), in benchmark axes.
 
@@ -257,41 +289,14 @@ def steady_turn_for_curvature(parameters: BenchmarkParameters, m: LinearMatrices
     the kinematic steer is delta = kappa_b w / cos(lam); the lean balances gravity and the
     centripetal acceleration, tan(roll) = v^2 kappa_b / g (exact for a point mass, and the
     linear model's own value for small angles up to the geometric terms); the torque comes from
-    the linear model's steer equation at that roll and steer.
-
-    ``leaned`` corrects both for a large lean: a leaned wheel's steer projects onto the road
-    enlarged by 1 / cos(roll) (ground steer tan(delta_g) = tan(delta) cos(lam) / cos(roll),
-    Cossalter 2006 §4.1), so delta = kappa_b w cos(roll) / cos(lam), and the gravity terms
-    of the torque act on sin(roll) rather than roll.
+    the linear model's steer equation at that roll and steer. (At large lean the tyre plant's
+    own steady turn, ``workbench.turn_linearisation``, is the one to use.)
     """
     steer = -curvature * parameters.w / math.cos(parameters.lam)
     roll = math.atan(-speed**2 * curvature / m.g)
     stiffness = m.g * m.K0 + speed**2 * m.K2
-    if leaned:
-        steer *= math.cos(roll)
-        torque = stiffness[1, 0] * math.sin(roll) + stiffness[1, 1] * steer
-    else:
-        torque = stiffness[1, 0] * roll + stiffness[1, 1] * steer
+    torque = stiffness[1, 0] * roll + stiffness[1, 1] * steer
     return float(roll), float(steer), float(torque)
-
-
-HIGH_SPEED_PATH_WEIGHTS = (0.03, 0.1, 0.3, 0.1, 0.2, 0.4, 1.0, 1.0)
-"""Path-follower LQR scales for fast riding in tight bends (15 m/s in 30 m bends, 37 deg of
-lean): roll 0.03 rad, heading 0.2 rad, lateral 0.4 m and integral 1.0 m s, the steer rate
-held to 0.1 rad/s and the torque to 1 N m. With the upright-running scales the tight tracking
-throws the leaned bicycle past its lean and it falls at the first bend. The steer-rate weight
-is what lets the heading and lateral scales be tighter than 0.3 rad / 0.6 m: with these at a
-steer-rate scale of 0.2 rad/s, or here at 0.12 rad/s, the bicycle falls (in the run looked at,
-the steer and the front tyre's load oscillated in the hairpin, the front wheel lifting).
-With ``HIGH_SPEED_PREVIEW_TIME`` and ``HIGH_SPEED_INTEGRAL_LIMIT`` it rides the 2 km of bends
-(``tests/test_road.py``) at 0.41 m of tracking RMS."""
-
-HIGH_SPEED_PREVIEW_TIME = 0.3
-"""Curvature preview (s) of the fast-riding follower (0.4 s or 0.5 s: later, wider bends)."""
-
-HIGH_SPEED_INTEGRAL_LIMIT = 1.0
-"""Limit (m s) of the fast-riding follower's lateral-error integral (less wind-up after the
-late bend entries than the default 2 m s)."""
 
 
 class PathFollower:
@@ -305,14 +310,15 @@ class PathFollower:
     scripts the steering: the first steer of every turn goes the other way (counter-steering)
     because that is how the optimal controller of this plant leans into a turn.
     ``balance.roll_reference`` and ``balance.last_torque`` are kept up to date for the
-    recordings and the lean controller. ``leaned_turn`` takes the steady turn's large-lean
-    corrections (``steady_turn_for_curvature(..., leaned=True)``).
+    recordings and the lean controller. Designed about upright running, it holds a line and
+    rides bends at moderate lean; ``workbench.turn_follower.TurnFollower`` is its successor
+    for riding courses (at 15 m/s in a 30 m bend this one falls).
     """
 
     def __init__(self, balance: BalanceController, track: Track, *,
                  speeds: tuple[float, ...] = DESIGN_SPEEDS,
                  weights: tuple[float, ...] = PATH_WEIGHTS, preview_time: float = 0.4,
-                 integral_limit: float = 2.0, leaned_turn: bool = False) -> None:
+                 integral_limit: float = 2.0) -> None:
         self.balance = balance
         self.parameters = balance.parameters
         self.matrices = balance.matrices
@@ -328,7 +334,6 @@ class PathFollower:
         self.gain_table = np.array(table)
         self.preview_time = preview_time
         self.integral_limit = integral_limit
-        self.leaned_turn = leaned_turn
         self.integral = 0.0
         self.last: TrackPoint | None = None
 
@@ -346,7 +351,7 @@ class PathFollower:
         """T = T_ss - K(v) (x - x_ss) for a benchmark-axes state (7,) and path curvature."""
         v = max(speed, float(self.speeds[0]))
         roll_ss, steer_ss, torque_ss = steady_turn_for_curvature(
-            self.parameters, self.matrices, v, curvature, leaned=self.leaned_turn)
+            self.parameters, self.matrices, v, curvature)
         error = np.asarray(state, dtype=float).copy()
         error[0] -= roll_ss
         error[1] -= steer_ss

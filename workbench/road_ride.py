@@ -7,7 +7,9 @@ surface (so gravity acts on the real gradient: climbing costs m g dz), adds the 
 - ``TyreContactLoad`` (tyres from the model's ``[tyres]`` table, paper §6),
 - ``AerodynamicLoad`` (drag along the apparent air velocity with wind, paper §5.3-5.4),
 - ``PowerInput`` (crank torque P / crank speed, paper §4.2-4.4),
-- ``BalanceController`` and, on a course, ``PathFollower`` (paper §3.5, §5.1),
+- ``BalanceController`` and, on a course, a path follower (paper §3.5, §5.1): by default
+  ``workbench.turn_follower.TurnFollower`` (LQR designs on the tyre plant about its steady
+  turns, with curvature preview), or the upright-model ``PathFollower``,
 
 starts rolling at 8 m/s (the paper's rolling start, §4.4) and steps until the distance, time
 or a fall. The result holds a time-series DataFrame sampled every ``sample_interval`` s and
@@ -32,15 +34,18 @@ import pandas as pd
 from tqdm import tqdm
 
 from .aerodynamics import PAPER_AIR_DENSITY, PAPER_CDA, AerodynamicLoad, Wind
-from .controllers import (PATH_WEIGHTS, BalanceController, PathFollower, PowerInput,
-                          SpeedHold, Track)
+from .controllers import BalanceController, PathFollower, PowerInput, SpeedHold, Track
 from .errors import ModelError
 from .model_files import Model, load_model
 from .tyre_load import TyreContactLoad
+from .turn_follower import TurnFollower
 from .tyre import tyres_from_model_sections
 
 ROLLING_START_SPEED = 8.0
 """Initial speed of a ride in m/s (the paper's rolling start, §4.4)."""
+
+FOLLOWERS = ("turn", "upright")
+"""The path followers ``road_rig`` can ride a course with."""
 
 DEFAULT_DT = 0.002
 """Time step of road rides (s). The tyre model is stable at 4 ms too, but its longitudinal
@@ -118,7 +123,7 @@ class RoadRig:
     aero: AerodynamicLoad
     power: PowerInput
     balance: BalanceController
-    follower: PathFollower | None
+    follower: Any
     track: Track | None
     extra: list[Any] = field(default_factory=list)
 
@@ -156,7 +161,7 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
              crr: float | None = None, rho: float | None = None, wind: Wind | None = None,
              dt: float = DEFAULT_DT, speed: float = ROLLING_START_SPEED,
              tyres: tuple[Any, Any] | None = None, heading: float = 0.0,
-             lean: bool = False, road: Any = None) -> RoadRig:
+             lean: bool = False, road: Any = None, follower: str = "turn") -> RoadRig:
     """Build the plant in tyre mode with tyre, drag, power and balance (and path) loads.
 
     ``course`` (a ``workbench.course.Course``) gives the road surface and the path to follow;
@@ -167,7 +172,13 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
     (paper §4.3, ``workbench.rider_load.UpperBodyLean``; needs a model with a rider).
     ``road`` replaces the road surface (e.g. ``workbench.plant.SineRoad`` for the paper's
     vertical road oscillation, §3.3); by default it follows the course's height.
+    ``follower`` picks the path follower on a course: "turn" (``TurnFollower``, designed on
+    the tyre plant about its steady turns) or "upright" (``PathFollower``, designed on the
+    upright Whipple model; it loses the line at large lean).
     """
+    if follower not in FOLLOWERS:
+        raise ModelError(f"unknown path follower (expected one of {', '.join(FOLLOWERS)})",
+                         field="follower", value=follower)
     from .plant import CourseRoad, FlatRoad, build_plant
 
     model = _model(model)
@@ -198,8 +209,13 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
     aero = AerodynamicLoad(rho=rho, cda=cda, wind=wind)
     power_input = PowerInput(power)
     balance = BalanceController(model.benchmark)
-    follower = PathFollower(balance, track) if track is not None else None
-    for load in (tyre_load, aero, power_input, follower or balance):
+    path_follower: Any = None
+    if track is not None and follower == "turn":
+        path_follower = TurnFollower(model, (rear, front), track, tyre_load, balance,
+                                     track_start_speed=speed)
+    elif track is not None:
+        path_follower = PathFollower(balance, track)
+    for load in (tyre_load, aero, power_input, path_follower or balance):
         plant.add_load(load)
     extra = []
     if lean:
@@ -208,7 +224,7 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
         extra.append(UpperBodyLean(model))
         plant.add_load(extra[-1])
     return RoadRig(plant=plant, tyres=tyre_load, aero=aero, power=power_input,
-                   balance=balance, follower=follower, track=track, extra=extra)
+                   balance=balance, follower=path_follower, track=track, extra=extra)
 
 
 def straight_track(length: float, heading: float = 0.0) -> Any:
@@ -341,7 +357,6 @@ def bends_course(*, straight: float = 250.0, radius: float = 30.0, spacing: floa
     heading = 0.0
 
     def go_straight(length: float) -> None:
-        nonlocal points
         n = max(int(length / spacing), 1)
         start = points[-1]
         for k in range(1, n + 1):
@@ -383,9 +398,7 @@ def ride_course(model: Model | str, course: Any, *,
                 max_time: float | None = None, sample_interval: float = 0.1,
                 wind: Wind | None = None,
                 speed: float = ROLLING_START_SPEED, target_speed: float | None = None,
-                path_weights: tuple[float, ...] = PATH_WEIGHTS,
-                leaned_turn: bool = False, preview_time: float = 0.4,
-                integral_limit: float = 2.0) -> RoadRideResult:
+                follower: str = "turn") -> RoadRideResult:
     """Ride a course with the path follower at ``power`` from a rolling start (8 m/s default).
 
     ``course``: a ``workbench.course.Course`` (x east, y north, z up). ``power``: W, constant
@@ -394,23 +407,13 @@ def ride_course(model: Model | str, course: Any, *,
     ``wind_from_deg`` (0 north, 90 east), or follows ``wind`` (a ``Wind`` profile in time or
     distance) when given; ``speed`` (m/s) is the rolling start speed. ``target_speed`` (m/s)
     adds a ``SpeedHold`` (drive and brake to that speed) on top of ``power`` (give 0 to ride
-    on the speed hold alone). ``path_weights``, ``leaned_turn``, ``preview_time`` (s) and
-    ``integral_limit`` (m s) go to the ``PathFollower`` (for 15 m/s in 30 m bends:
-    ``workbench.controllers.HIGH_SPEED_PATH_WEIGHTS``, ``leaned_turn=True``,
-    ``HIGH_SPEED_PREVIEW_TIME`` and ``HIGH_SPEED_INTEGRAL_LIMIT``). ``max_time`` defaults to
+    on the speed hold alone). ``follower`` as for ``road_rig``. ``max_time`` defaults to
     four times the course length at 5 m/s. Returns a ``RoadRideResult``; ``time_s`` is the
     predicted time (NaN if the bicycle fell or time ran out: see ``status`` and ``reason``).
     """
     rig = road_rig(model, power=power, course=course, mass=mass, cda=cda, crr=crr, rho=rho,
                    wind=wind if wind is not None else Wind.constant(wind_speed, wind_from_deg),
-                   dt=dt, speed=speed)
-    if path_weights != PATH_WEIGHTS or leaned_turn or preview_time != 0.4 \
-            or integral_limit != 2.0:
-        rig.plant.remove_load(rig.follower)
-        rig.follower = PathFollower(rig.balance, rig.track, weights=path_weights,
-                                    leaned_turn=leaned_turn, preview_time=preview_time,
-                                    integral_limit=integral_limit)
-        rig.plant.add_load(rig.follower)
+                   dt=dt, speed=speed, follower=follower)
     if target_speed is not None:
         rig.extra.append(SpeedHold(target_speed))
         rig.plant.add_load(rig.extra[-1])
