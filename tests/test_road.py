@@ -104,7 +104,7 @@ def test_rides_bends_held_at_8_and_15_mps(speed, rms_limit):
     """Issue 4: the 2 km of 30 m bends at a held 8 and 15 m/s (drive and brake at the rear hub)
     with the default path follower (LQR designs on the tyre plant about its steady turns,
     ``workbench.turn_follower``): no fall, lateral tracking RMS below the issue's 0.2 m
-    (measured 0.03 m at 8 m/s and 0.10 m at 15 m/s, asserted with half as much again), the
+    (measured 0.032 m at 8 m/s and 0.104 m at 15 m/s, asserted with half as much again), the
     steady lean of a 30 m bend reached (atan(v^2 / (g R)): 12 deg and 37 deg), speed held."""
     result = ride_course("benchmark", bends_course(), power=0.0, target_speed=speed,
                          speed=speed, dt=0.008)

@@ -19,7 +19,7 @@ upright model lacks) and the upright design rides a 2 Hz limit cycle through the
   does not exist (or whose design fails) is left out of the blend.
 
 On the 2 km course of 30 m bends (``workbench.road_ride.bends_course``) the benchmark
-bicycle tracks to 0.03 m RMS at 8 m/s and 0.10 m at 15 m/s, 38 deg of lean
+bicycle tracks to 0.03 m RMS at 8 m/s and 0.10 m at 15 m/s, 39 deg of lean
 (``tests/test_road.py``); the upright design reaches 0.41 m at 15 m/s (with hand-tuned
 fast-riding weights) and falls with its own.
 
@@ -50,13 +50,16 @@ up to 45 deg)."""
 MAX_DESIGN_CURVATURE = 0.2
 """Largest curvature (1/m, a 5 m radius) a design node is trimmed at; at low speed the
 high-lean nodes are taken at this curvature instead."""
-TURN_WEIGHTS = {"roll": 0.05, "steer": 0.1, "roll_rate": 0.3, "steer_rate": 0.2,
+TURN_WEIGHTS = {"roll": 0.05, "steer": 0.1, "roll_rate": 0.15, "steer_rate": 0.2,
                 "heading_error": 0.1, "lateral_error": 0.1, "lateral_integral": 0.5,
                 "steer_torque": 2.0}
 """LQR scales (Bryson's rule: each term costs (x / scale)^2) about the steady turn: roll
-0.05 rad, steer 0.1 rad, roll rate 0.3 rad/s, steer rate 0.2 rad/s, heading error 0.1 rad,
+0.05 rad, steer 0.1 rad, roll rate 0.15 rad/s, steer rate 0.2 rad/s, heading error 0.1 rad,
 lateral error 0.1 m, its integral 0.5 m s, steer torque 2 N m; the other states (pitch,
-heave, sideslip, spin rates, tyre lags) are free."""
+heave, sideslip, spin rates, tyre lags) are free. The roll-rate scale sets how hard the lean
+reverses in an S: at 0.3 rad/s the heavy, tall ``paper59`` overshoots a 74 deg reversal at
+15 m/s (to 53 deg), lifts its front wheel and falls; at 0.15 rad/s it rides it. A torque
+scale of 5 N m (stiffer feedback on the fast tyre states) is unstable at 5 ms steps."""
 PREVIEW_HORIZON = 1.5
 """How far ahead (s) the follower reads the path's curvature."""
 PREVIEW_STEP = 0.02
