@@ -102,3 +102,14 @@ def test_bad_weight_is_named(model, tyres):
     with pytest.raises(ModelError, match="lateral_error"):
         TurnFollower(model, tyres, Track(bends_course()), None,
                      BalanceController(model.benchmark), weights={"lateral_error": -1.0})
+
+
+def test_rotation_matrix_is_the_exponential_map():
+    """Rodrigues' formula against scipy's rotation-vector conversion (and near zero)."""
+    from scipy.spatial.transform import Rotation
+
+    from workbench.turn_linearisation import rotation_matrix
+
+    for vector in ([0.3, -0.2, 1.1], [1e-12, 0.0, 0.0], [0.0, 3.0, 0.1]):
+        expected = Rotation.from_rotvec(vector).as_matrix()
+        assert np.abs(rotation_matrix(np.array(vector)) - expected).max() < 1e-12

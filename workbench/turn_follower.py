@@ -30,6 +30,7 @@ Nothing scripts the counter-steer: it comes out of the optimal control of the li
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -110,6 +111,9 @@ class TurnFollower:
         self.integral_limit = integral_limit
         self.speeds = np.asarray(speeds, dtype=float)
         self.accelerations = np.asarray(lateral_accelerations, dtype=float)
+        if np.any(np.diff(self.speeds) <= 0) or np.any(np.diff(self.accelerations) <= 0):
+            raise ModelError("design nodes must increase", field="speeds",
+                             value=(speeds, lateral_accelerations))
         self.gravity = float(model.benchmark.g)
         self.integral = 0.0
         self.last = None
@@ -177,8 +181,8 @@ class TurnFollower:
     @staticmethod
     def _bracket(nodes: NDArray[np.float64], value: float) -> tuple[int, int, float]:
         """Indices of the nodes around ``value`` and the weight of the upper one."""
-        value = float(np.clip(value, nodes[0], nodes[-1]))
-        upper = int(np.clip(np.searchsorted(nodes, value), 1, nodes.size - 1))
+        value = min(max(value, float(nodes[0])), float(nodes[-1]))
+        upper = min(max(bisect.bisect_left(nodes, value), 1), len(nodes) - 1)
         lower = upper - 1
         return lower, upper, (value - nodes[lower]) / (nodes[upper] - nodes[lower])
 
@@ -212,8 +216,8 @@ class TurnFollower:
         position = np.asarray(plant.position)
         point = self.track.project(float(position[0]), float(position[1]))
         self.last = point
-        self.integral = float(np.clip(self.integral + point.lateral_offset * plant.dt,
-                                      -self.integral_limit, self.integral_limit))
+        self.integral = min(max(self.integral + point.lateral_offset * plant.dt,
+                                -self.integral_limit), self.integral_limit)
         lags = []
         for wheel in self.linearisation.lin.lagged:
             state = self.tyre_load.states[wheel]

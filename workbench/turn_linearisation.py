@@ -50,6 +50,17 @@ DIFFERENCE_STEP = 1e-6
 NEWTON_TOLERANCE = 1e-9
 
 
+def rotation_matrix(rotation_vector: NDArray[np.float64]) -> NDArray[np.float64]:
+    """R = exp([r]) by Rodrigues' formula, I + sin(t)/t [r] + (1 - cos t)/t^2 [r]^2, t = |r|
+    (a tenth of the cost of scipy's Rotation for one matrix)."""
+    x, y, z = (float(c) for c in rotation_vector)
+    t = math.sqrt(x * x + y * y + z * z)
+    skew = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    if t < 1e-9:
+        return np.eye(3) + skew
+    return np.eye(3) + (math.sin(t) / t) * skew + ((1.0 - math.cos(t)) / t**2) * (skew @ skew)
+
+
 @dataclass(frozen=True)
 class SteadyTurn:
     """A steady turn of the tyre plant: the reduced state ``state`` (see the module doc),
@@ -124,8 +135,7 @@ class TurnLinearisation:
         """The reduced state and the yaw of a plant state (q, q' of a plant with dof indices
         ``dof``, which may hold more joints than this one's: they are left out), the hub
         height taken above ``ground_height``."""
-        rotation = Rotation.from_rotvec(q[0:3]).as_matrix()
-        yaw, roll, pitch = yaw_roll_pitch(rotation)
+        yaw, roll, pitch = yaw_roll_pitch(rotation_matrix(q[0:3]))
         c, s_ = math.cos(yaw), math.sin(yaw)
         to_heading = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]])
         parts = [np.array([roll, pitch, q[5] - ground_height]),
