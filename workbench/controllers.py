@@ -31,9 +31,9 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import solve_continuous_are
-from scipy.ndimage import gaussian_filter1d
 
 from .coordinates import world_roll_steer_to_benchmark
+from .course import line_smoothing, smoothed_line
 from .errors import ModelError
 from .linear_model import LinearMatrices, linear_matrices
 from .parameters import BenchmarkParameters
@@ -158,28 +158,9 @@ class TrackPoint:
 
 
 TRACK_SMOOTHING_M = 2.0
-"""Standard deviation (m of distance) of the Gaussian smoothing of a track's x, y before its
-heading and curvature are taken (``polyline_heading_curvature``)."""
-
-
-def polyline_heading_curvature(distance: NDArray[np.float64], x: NDArray[np.float64],
-                               y: NDArray[np.float64], smoothing_m: float
-                               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Heading psi = atan2(y', x') (unwrapped) and curvature kappa = dpsi/ds of a polyline
-    sampled at ``distance``, after a Gaussian smoothing of x, y of ``smoothing_m`` metres.
-
-    A follower must steer by the heading and curvature of the line its lateral error is
-    measured from: a course's own heading and curvature (``workbench.course``) come from x, y
-    smoothed over 10 m, a line that cuts a 30 m bend's corners by decimetres. A short
-    smoothing keeps the two within millimetres (the offset of a smoothed arc is about
-    sigma^2 kappa / 2) and still steadies the curvature of a noisy GPS track.
-    """
-    spacing = float(np.median(np.diff(distance)))
-    sigma = smoothing_m / spacing
-    x_s = gaussian_filter1d(x, sigma, mode="nearest")
-    y_s = gaussian_filter1d(y, sigma, mode="nearest")
-    heading = np.unwrap(np.arctan2(np.gradient(y_s, distance), np.gradient(x_s, distance)))
-    return heading, np.gradient(heading, distance)
+"""Standard deviation (m of distance) of the Gaussian smoothing of an exact (synthetic)
+track's x, y before its heading and curvature are taken (``workbench.course.smoothed_line``);
+a measured track is smoothed as a course's heading is (``workbench.course.line_smoothing``)."""
 
 
 class Track:
@@ -188,12 +169,15 @@ class Track:
     ``path`` is any object with arrays ``distance``, ``x``, ``y``, ``heading`` and
     ``curvature`` (a ``workbench.course.Course``); ``origin`` is subtracted from x, y so the
     track lives in the plant's world frame. With five points or more the heading and
-    curvature are taken from the polyline itself (``polyline_heading_curvature`` with
-    ``smoothing_m``), so that they describe the line the lateral offset is measured from.
+    curvature are taken from the polyline itself, smoothed ``smoothing_m`` (by default
+    ``TRACK_SMOOTHING_M`` for a synthetic path, whose line is kept as it is, and
+    ``workbench.course.line_smoothing`` for a measured one, whose line is smoothed as much,
+    as its road surface is), so that they describe the line the lateral offset is measured
+    from.
     """
 
     def __init__(self, path: Any, origin: ArrayLike = (0.0, 0.0), *,
-                 smoothing_m: float = TRACK_SMOOTHING_M) -> None:
+                 smoothing_m: float | None = None) -> None:
         try:
             arrays = [np.asarray(getattr(path, name), dtype=float)
                       for name in ("distance", "x", "y", "heading", "curvature")]
@@ -206,9 +190,14 @@ class Track:
                              value=self.distance.size)
         origin = np.asarray(origin, dtype=float)
         self.x, self.y = x - origin[0], y - origin[1]
+        synthetic = bool(getattr(path, "synthetic", True))
+        if smoothing_m is None:
+            smoothing_m = TRACK_SMOOTHING_M if synthetic else line_smoothing(path)
         if self.distance.size >= 5 and smoothing_m > 0.0:
-            self.heading, self.curvature = polyline_heading_curvature(
+            x_s, y_s, self.heading, self.curvature = smoothed_line(
                 self.distance, self.x, self.y, smoothing_m)
+            if not synthetic:
+                self.x, self.y = x_s, y_s
         self.segment = np.stack([np.diff(self.x), np.diff(self.y)], axis=1)
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.length = float(self.distance[-1])
@@ -385,6 +374,7 @@ class PowerInput:
     ``power`` is a constant in W or a function of (time s, distance m) giving W. The crank
     speed has a floor of ``min_rate`` rad/s so the torque stays finite from rest.
     ``work`` accumulates the work done (J), sum of tau omega dt over the steps applied.
+    ``coasting`` (set by ``workbench.braking.CornerBraking`` while it brakes) stops the drive.
     """
 
     power: float | Callable[[float, float], float]
@@ -392,6 +382,7 @@ class PowerInput:
     work: float = 0.0
     distance: float = 0.0
     last_power: float = 0.0
+    coasting: bool = False
     _previous_position: NDArray[np.float64] | None = field(default=None, repr=False)
 
     def power_at(self, time: float, distance: float) -> float:
@@ -408,7 +399,7 @@ class PowerInput:
         if self._previous_position is not None:
             self.distance += float(np.hypot(*(position - self._previous_position)))
         self._previous_position = position
-        power = self.power_at(plant.time, self.distance)
+        power = 0.0 if self.coasting else self.power_at(plant.time, self.distance)
         has_crank = "crank" in getattr(plant, "joints", ("crank",))
         rate = plant.crank_rate if has_crank else plant.rear_wheel_rate
         torque = power / max(rate, self.min_rate)

@@ -299,3 +299,32 @@ def _check_steps(step: NDArray[np.float64], max_step_m: float, source: str) -> N
         raise ModelError(f"jump of {step[i] / 1000.0:.2f} km between points {i} and {i + 1} "
                          f"(more than {max_step_m:.0f} m): the file looks broken",
                          source=source, field=f"point[{i + 1}]", value=round(float(step[i]), 1))
+
+
+def line_smoothing(course: object) -> float:
+    """How much (m, a Gaussian's standard deviation along distance) the road line of a
+    measured course is smoothed for riding it: as much as its heading
+    (``DEFAULT_HEADING_SMOOTHING_M``); metres of GPS noise make a lightly smoothed line
+    zigzag, with curvature spikes no rider would follow. A synthetic course: 0, as it is."""
+    return 0.0 if getattr(course, "synthetic", True) else DEFAULT_HEADING_SMOOTHING_M
+
+
+def smoothed_line(distance: NDArray[np.float64], x: NDArray[np.float64],
+                  y: NDArray[np.float64], smoothing_m: float
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                             NDArray[np.float64], NDArray[np.float64]]:
+    """x, y after a Gaussian smoothing of ``smoothing_m`` metres, and their heading
+    psi = atan2(y', x') (unwrapped) and curvature kappa = dpsi/ds along ``distance``.
+
+    A follower must steer by the heading and curvature of the line its lateral error is
+    measured from, and ride on a road surface laid along that same line: a course's own
+    heading and curvature come from x, y smoothed over 10 m, a line that cuts a 30 m bend's
+    corners by decimetres from the raw one (the offset of a smoothed arc is about
+    sigma^2 kappa / 2).
+    """
+    spacing = float(np.median(np.diff(distance)))
+    sigma = smoothing_m / spacing
+    x_s = gaussian_filter1d(x, sigma, mode="nearest") if sigma > 0 else np.asarray(x)
+    y_s = gaussian_filter1d(y, sigma, mode="nearest") if sigma > 0 else np.asarray(y)
+    heading = np.unwrap(np.arctan2(np.gradient(y_s, distance), np.gradient(x_s, distance)))
+    return x_s, y_s, heading, np.gradient(heading, distance)

@@ -34,6 +34,7 @@ import pandas as pd
 from tqdm import tqdm
 
 from .aerodynamics import PAPER_AIR_DENSITY, PAPER_CDA, AerodynamicLoad, Wind
+from .braking import GRAVITY, CornerBraking
 from .controllers import BalanceController, PathFollower, PowerInput, SpeedHold, Track
 from .errors import ModelError
 from .model_files import Model, load_model
@@ -46,6 +47,10 @@ ROLLING_START_SPEED = 8.0
 
 FOLLOWERS = ("turn", "upright")
 """The path followers ``road_rig`` can ride a course with."""
+
+CORNERING_LIMIT_G = 0.6
+"""The rider's cornering limit on a course (lateral acceleration in g, 31 deg of lean): see
+``workbench.braking``."""
 
 DEFAULT_DT = 0.002
 """Time step of road rides (s). The tyre model is stable at 4 ms too, but its longitudinal
@@ -398,7 +403,8 @@ def ride_course(model: Model | str, course: Any, *,
                 max_time: float | None = None, sample_interval: float = 0.1,
                 wind: Wind | None = None,
                 speed: float = ROLLING_START_SPEED, target_speed: float | None = None,
-                follower: str = "turn") -> RoadRideResult:
+                follower: str = "turn",
+                cornering_limit_g: float | None = CORNERING_LIMIT_G) -> RoadRideResult:
     """Ride a course with the path follower at ``power`` from a rolling start (8 m/s default).
 
     ``course``: a ``workbench.course.Course`` (x east, y north, z up). ``power``: W, constant
@@ -407,7 +413,10 @@ def ride_course(model: Model | str, course: Any, *,
     ``wind_from_deg`` (0 north, 90 east), or follows ``wind`` (a ``Wind`` profile in time or
     distance) when given; ``speed`` (m/s) is the rolling start speed. ``target_speed`` (m/s)
     adds a ``SpeedHold`` (drive and brake to that speed) on top of ``power`` (give 0 to ride
-    on the speed hold alone). ``follower`` as for ``road_rig``. ``max_time`` defaults to
+    on the speed hold alone; the speed hold then rules and bends are not braked for).
+    ``cornering_limit_g`` (lateral acceleration in g, None for none) makes the rider coast and
+    brake before bends too fast for it (``workbench.braking.CornerBraking``).
+    ``follower`` as for ``road_rig``. ``max_time`` defaults to
     four times the course length at 5 m/s. Returns a ``RoadRideResult``; ``time_s`` is the
     predicted time (NaN if the bicycle fell or time ran out: see ``status`` and ``reason``).
     """
@@ -416,6 +425,10 @@ def ride_course(model: Model | str, course: Any, *,
                    dt=dt, speed=speed, follower=follower)
     if target_speed is not None:
         rig.extra.append(SpeedHold(target_speed))
+        rig.plant.add_load(rig.extra[-1])
+    elif cornering_limit_g is not None:
+        rig.extra.append(CornerBraking(rig.track, rig.power,
+                                       lateral_limit=cornering_limit_g * GRAVITY))
         rig.plant.add_load(rig.extra[-1])
     limit = max_time if max_time is not None else 4.0 * float(course.distance[-1]) / 5.0
     return run(rig, duration=limit, distance=float(course.distance[-1]) - 0.5,

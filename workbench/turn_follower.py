@@ -222,10 +222,13 @@ class TurnFollower:
         for wheel in self.linearisation.lin.lagged:
             state = self.tyre_load.states[wheel]
             lags += [state.slip_force, state.slip_aligning_moment]
-        ground = plant.road.height(float(position[0]), float(position[1]))
+        x, y = float(position[0]), float(position[1])
+        slope_x, slope_y = plant.road.slope(x, y)
+        yaw = plant.yaw
         reduced, yaw = self.linearisation.reduced_state(
             plant.skeleton.getPositions(), plant.skeleton.getVelocities(), np.array(lags),
-            plant.dof, ground_height=ground)
+            plant.dof, ground_height=plant.road.height(x, y),
+            road_grade=slope_x * math.cos(yaw) + slope_y * math.sin(yaw))
         speed = plant.speed
         curvature = self.track.curvature_at(point.distance)
         ahead = np.interp(point.distance + speed * self.preview_times, self.track.distance,

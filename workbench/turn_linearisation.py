@@ -131,16 +131,27 @@ class TurnLinearisation:
 
     def reduced_state(self, q: NDArray[np.float64], qd: NDArray[np.float64],
                       lags: NDArray[np.float64], dof: dict[str, int],
-                      ground_height: float = 0.0) -> tuple[NDArray[np.float64], float]:
+                      ground_height: float = 0.0, road_grade: float = 0.0
+                      ) -> tuple[NDArray[np.float64], float]:
         """The reduced state and the yaw of a plant state (q, q' of a plant with dof indices
-        ``dof``, which may hold more joints than this one's: they are left out), the hub
-        height taken above ``ground_height``."""
-        yaw, roll, pitch = yaw_roll_pitch(rotation_matrix(q[0:3]))
-        c, s_ = math.cos(yaw), math.sin(yaw)
-        to_heading = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]])
-        parts = [np.array([roll, pitch, q[5] - ground_height]),
+        ``dof``, which may hold more joints than this one's: they are left out).
+
+        On a road of ``road_grade`` (dz/ds along the heading) the attitude and velocities are
+        taken in the road's frame, the heading frame pitched down the slope by atan(grade)
+        (the steady turn of the flat road is the reference on a slope too), the hub height
+        along the road normal above the road at ``ground_height``."""
+        rotation = rotation_matrix(q[0:3])
+        yaw, _, _ = yaw_roll_pitch(rotation)
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        slope = math.atan(road_grade)
+        cp, sp = math.cos(slope), math.sin(slope)
+        # F = Ry(-slope) Rz(-yaw): in F a road rising along the heading is level.
+        to_road = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]]) @ np.array(
+            [[cy, sy, 0.0], [-sy, cy, 0.0], [0.0, 0.0, 1.0]])
+        _, roll, pitch = yaw_roll_pitch(to_road @ rotation)
+        parts = [np.array([roll, pitch, (q[5] - ground_height) * cp]),
                  np.array([q[dof[name]] for name in self.position_joints]),
-                 to_heading @ qd[0:3], to_heading @ qd[3:6],
+                 to_road @ qd[0:3], to_road @ qd[3:6],
                  np.array([qd[dof[name]] for name in self.rate_joints]),
                  np.asarray(lags, dtype=float)]
         return np.concatenate(parts), yaw

@@ -12,6 +12,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from ..course import line_smoothing, smoothed_line
 from ..errors import ModelError
 
 
@@ -68,7 +69,8 @@ class CourseRoad:
     """The height profile of a course as a road surface.
 
     The course (``workbench.course.Course`` or anything with arrays ``distance``, ``x``, ``y``,
-    ``z``) is a polyline in a local metric frame. The height at a world point is the course
+    ``z``) is a polyline in a local metric frame, a measured course's smoothed as the path
+    follower's line is (``workbench.course.line_smoothing``). The height at a world point is the course
     height at the nearest point of the polyline (the road is level across its width), linearly
     interpolated along distance; the slope is the gradient dz/ds along the local direction of
     travel, resolved onto x and y. The course point at ``origin_distance`` (m along the
@@ -92,6 +94,12 @@ class CourseRoad:
         self.start_heading = math.atan2(self.y[start + 1] - self.y[start],
                                         self.x[start + 1] - self.x[start])
         """Direction of travel (rad from +x, counter-clockwise) at the origin point."""
+        smoothing = line_smoothing(course)
+        if smoothing > 0.0 and self.distance.size >= 5:
+            # The line the path follower rides (``workbench.controllers.Track``), about the
+            # same raw origin: off a raw GPS line's corner the nearest point jumps along the
+            # course, and on a slope the height under the wheel with it.
+            self.x, self.y, _, _ = smoothed_line(self.distance, self.x, self.y, smoothing)
         self.segment = np.diff(np.stack([self.x, self.y], axis=1), axis=0)
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.gradient = np.diff(self.z) / np.maximum(np.diff(self.distance), 1e-9)
