@@ -412,9 +412,11 @@ class Simulation:
 
     def _build_course_rig(self, model: Model) -> Any:
         """The time trial: ``workbench.road_ride.road_rig`` on the course (tyre plant on the
-        course road, path follower, power, drag and wind), launched at the launch speed."""
+        course road, path follower, power, drag and wind), launched at the launch speed, the
+        rider braking for bends (``workbench.braking.CornerBraking``)."""
         from ..aerodynamics import Wind
-        from ..road_ride import COURSE_DT, road_rig
+        from ..braking import GRAVITY, CornerBraking
+        from ..road_ride import CORNERING_LIMIT_G, COURSE_DT, road_rig
 
         if self.course is None:
             raise ModelError("the time trial needs a course (--course FILE)", field="scenario",
@@ -425,6 +427,8 @@ class Simulation:
                        dt=max(self.base_dt, COURSE_DT), speed=settings.launch_speed)
         self.rider = RiderLoads(model, settings, rig=rig)
         rig.plant.add_load(self.rider.gears)
+        rig.plant.add_load(CornerBraking(rig.track, rig.power,
+                                         lateral_limit=CORNERING_LIMIT_G * GRAVITY))
         self.prediction = None
         return rig.plant
 
