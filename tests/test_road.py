@@ -105,7 +105,8 @@ def test_rides_bends_held_at_8_and_15_mps(speed, rms_limit):
     with the default path follower (LQR designs on the tyre plant about its steady turns,
     ``workbench.turn_follower``): no fall, lateral tracking RMS below the issue's 0.2 m
     (measured 0.032 m at 8 m/s and 0.104 m at 15 m/s, asserted with half as much again), the
-    steady lean of a 30 m bend reached (atan(v^2 / (g R)): 12 deg and 37 deg), speed held."""
+    steady lean of a 30 m bend reached (atan(v^2 / (g R)): 12 deg and 37 deg), speed held,
+    and the counter-steer before the first bend."""
     result = ride_course("benchmark", bends_course(), power=0.0, target_speed=speed,
                          speed=speed, dt=0.008)
     frame = result.frame
@@ -116,6 +117,12 @@ def test_rides_bends_held_at_8_and_15_mps(speed, rms_limit):
     assert np.degrees(frame.roll.abs().max()) > steady_lean
     assert frame.speed[frame.time > 1.0].min() > 0.97 * speed
     assert result.time_s == pytest.approx(2000.0 / speed, rel=0.01)
+    # Counter-steering emerges: the first steer before the first (left) bend is to the right
+    # (negative, world axes), while the bicycle is still upright; then it leans left.
+    approach = frame[(frame.distance > 150.0) & (frame.distance < 300.0)]
+    first = approach[approach.steer.abs() > math.radians(0.02)].iloc[0]
+    assert first.steer < 0.0 and abs(math.degrees(first.roll)) < 2.0
+    assert math.degrees(approach.roll.min()) < -0.9 * steady_lean
 
 
 @pytest.mark.slow
