@@ -205,14 +205,17 @@ def test_push_produces_a_roll_response_in_the_plot_data(browser, workbench, page
 
 
 def test_two_tabs_both_update_and_closing_one_leaves_the_other(browser, workbench, pages):
+    """Both pages' elapsed-time readouts advance; after one closes, the other's still does.
+    Polled rather than read after a fixed wait: under SwiftShader on a loaded machine a page
+    can take over a second to render the next readout."""
     first, second = open_page(browser, workbench), open_page(browser, workbench)
+    assert workbench.simulation.running, workbench.simulation.status
     before = (elapsed_time(first), elapsed_time(second))
-    first.wait_for_timeout(700)
-    assert elapsed_time(first) > before[0] and elapsed_time(second) > before[1]
+    wait_for(lambda: elapsed_time(first) > before[0] and elapsed_time(second) > before[1],
+             timeout=15.0)
     first.close()
     later = elapsed_time(second)
-    second.wait_for_timeout(700)
-    assert elapsed_time(second) > later
+    wait_for(lambda: elapsed_time(second) > later, timeout=15.0)
     assert_still_publishing(workbench)
     second.close()
 
