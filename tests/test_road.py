@@ -172,6 +172,15 @@ def test_total_mass_override():
     assert sum(body.mass for body in heavier.bodies) == pytest.approx(100.0)
     with pytest.raises(ModelError, match="mass"):
         with_total_mass(model, 5.0)
+    # A model of bodies (road59: rider, frame parts, cranks): the cranks keep their mass, the
+    # bodies and the benchmark form lumped from them agree on the new total.
+    bodies_model = workbench.load_model("road59")
+    heavier = with_total_mass(bodies_model, 100.0)
+    assert sum(body.mass for body in heavier.bodies) == pytest.approx(100.0, abs=1e-9)
+    assert heavier.benchmark.total_mass == pytest.approx(100.0, abs=1e-9)
+    cranks = [(a.mass, b.mass) for a, b in zip(bodies_model.bodies, heavier.bodies)
+              if a.group == "crank"]
+    assert cranks and all(before == after for before, after in cranks)
     with pytest.raises(ModelError, match="crr"):
         constant_power_run("benchmark", power=100.0, duration=0.1, crr=-1.0)
 

@@ -37,6 +37,7 @@ from .aerodynamics import PAPER_AIR_DENSITY, PAPER_CDA, AerodynamicLoad, Wind
 from .braking import GRAVITY, CornerBraking
 from .controllers import BalanceController, PathFollower, PowerInput, SpeedHold, Track
 from .errors import ModelError
+from .lumping import lump_bodies
 from .model_files import Model, load_model
 from .tyre_load import TyreContactLoad
 from .turn_follower import TurnFollower
@@ -44,6 +45,9 @@ from .tyre import tyres_from_model_sections
 
 ROLLING_START_SPEED = 8.0
 """Initial speed of a ride in m/s (the paper's rolling start, §4.4)."""
+
+SCALED_GROUPS = ("rear_frame", "rider")
+"""The body groups ``with_total_mass`` scales to reach a total mass."""
 
 FOLLOWERS = ("turn", "upright")
 """The path followers ``road_rig`` can ride a course with."""
@@ -136,24 +140,32 @@ class RoadRig:
 def with_total_mass(model: Model, mass: float) -> Model:
     """The model with rear frame and rider scaled to make the total mass ``mass`` (kg).
 
-    Every body of the rear-frame and rider groups (the benchmark's B) gets its mass and
-    inertia multiplied by one factor f, so their centre of mass and the rest of the bicycle
-    stay put: mB and IB scale by f in the lumped form too.
+    Every body of the rear-frame and rider groups gets its mass and inertia multiplied by one
+    factor f = (m - m_fixed) / m_scaled, where m_fixed is the mass of the wheels, front frame
+    and cranks, which stay as they are. The group's centre of mass stays put. A model built
+    from bodies gets its benchmark form lumped again from the scaled bodies
+    (``lumping.lump_bodies``); in a benchmark-form model B is the rear frame, so mB and IB
+    scale by f.
     """
     if not (math.isfinite(mass) and mass > 0):
         raise ModelError("total mass must be a positive number of kg", field="mass",
                          value=mass)
-    b = model.benchmark
-    others = b.mR + b.mH + b.mF
-    if mass <= others:
-        raise ModelError(f"total mass must exceed the wheels and front frame ({others:.2f} kg)",
-                         field="mass", value=mass)
-    factor = (mass - others) / b.mB
-    benchmark = b.replace(mB=b.mB * factor, IBxx=b.IBxx * factor, IByy=b.IByy * factor,
-                          IBzz=b.IBzz * factor, IBxz=b.IBxz * factor)
+    scaled = [body.group in SCALED_GROUPS for body in model.bodies]
+    fixed = sum(body.mass for body, scale in zip(model.bodies, scaled) if not scale)
+    if mass <= fixed:
+        raise ModelError(f"total mass must exceed the wheels, front frame and cranks "
+                         f"({fixed:.2f} kg)", field="mass", value=mass)
+    factor = (mass - fixed) / sum(body.mass for body, scale in zip(model.bodies, scaled)
+                                  if scale)
     bodies = tuple(replace(body, mass=body.mass * factor,
-                           inertia=np.asarray(body.inertia) * factor)
-                   if body.group in ("rear_frame", "rider") else body for body in model.bodies)
+                           inertia=np.asarray(body.inertia) * factor) if scale else body
+                   for body, scale in zip(model.bodies, scaled))
+    b = model.benchmark
+    if model.form == "bodies":
+        benchmark = lump_bodies(bodies, model.geometry, g=b.g, source=model.source)
+    else:
+        benchmark = b.replace(mB=b.mB * factor, IBxx=b.IBxx * factor, IByy=b.IByy * factor,
+                              IBzz=b.IBzz * factor, IBxz=b.IBxz * factor)
     return replace(model, benchmark=benchmark, bodies=bodies)
 
 
