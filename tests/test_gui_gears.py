@@ -1,6 +1,6 @@
 """The workbench's gears: the Time trial and Free ride shift for real on the DART tyre plant.
 
-``workbench.gui.simulation.GearShifting`` runs the ``AutomaticShifter`` (53/39 x 11-28,
+``workbench.drivetrain.GearShifting`` runs the ``AutomaticShifter`` (53/39 x 11-28,
 cadence band 85-95 rpm) beside the power input and sets ``plant.set_gear_ratio``; the gear
 and cadence are in the readouts.
 """

@@ -186,6 +186,33 @@ def test_total_mass_override():
 
 
 @pytest.mark.slow
+def test_steep_climb_at_walking_pace_holds_its_steady_speed(mass):
+    """A 12 % climb at 200 W on the 94 kg benchmark: Martin's balance gives 1.75 m/s, where
+    the tyre carries 115 N of drive at 5 ms steps. The rider shifts down to the lowest gear
+    (39 x 28: the crank turns at the wheel rate x 28 / 39) and the speed settles at the
+    balance's to 2 %: the tyre's implicit slip takes the hub torque of
+    the step (without it the tyre crept 30 times its stiffness, lost a quarter of the power
+    and the bicycle stalled), and the crank torque stays P / omega above the crank-rate floor."""
+    from workbench.course import Course
+
+    grade, power = 0.12, 200.0
+    d = np.linspace(0.0, 200.0, 41)
+    course = Course.from_profile(d, grade * d, smoothing_m=0.0, synthetic=True)
+    steady = brentq(lambda v: power_for_speed(v, crr=CRR, mass=mass, gradient=grade) - power,
+                    0.5, 20.0)
+    result = ride_course("benchmark", course, power=power, crr=CRR, speed=steady + 0.5,
+                         max_time=40.0, cornering_limit_g=None)
+    frame = result.frame
+    assert result.status == "running" and frame.speed.min() > 0.9 * steady
+    late = frame[frame.time > 25.0]
+    assert late.speed.mean() == pytest.approx(steady, rel=0.02)
+    # The wheel spins 2 % faster than v / r: the tyre's 5 mm deflection and its creep. The
+    # next gear up (39 x 25) would turn the crank 11 % slower.
+    wheel_rate = late.speed / workbench.load_model("benchmark").benchmark.rR
+    assert late.crank_rate.mean() == pytest.approx((wheel_rate * 28 / 39).mean(), rel=0.03)
+
+
+@pytest.mark.slow
 def test_climb_costs_m_g_sin(mass):
     """On a steady 3 % climb (a course whose road surface rises) at 300 W the steady speed
     satisfies P = 1/2 rho CdA v^3 + Crr m g cos(a) v + m g sin(a) v (Martin 1998 eq. 1),

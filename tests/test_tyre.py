@@ -105,6 +105,35 @@ def test_longitudinal_force_makes_the_wheel_roll():
                                                       rel=1e-6)
 
 
+@pytest.mark.parametrize("dt", [0.0005, 0.008, 0.05])
+def test_driven_wheel_creeps_as_its_stiffness_says_at_any_step(dt):
+    """A wheel driven by a hub torque tau at 2 m/s (a steep climb's 100 N at the road) spun by
+    I w' = tau - F_x r - M_rr, stepped with the tyre's implicit slip: the force settles to the
+    drive, F_x = tau / r - Crr F_z, and the slip velocity to the creep the stiffness gives,
+    V = -F_x / c with c = C_kappa F_z / V_x (tyre.py docstring), to 1e-6 at every step size,
+    the long ones included (c dt / m = 60 at 50 ms: without the hub torque in the implicit
+    step the creep came out 1 + c dt / m times too large)."""
+    p = TyreParameters()
+    radius, spin_inertia, speed = 0.3, 0.12, 2.0
+    slip_mass = spin_inertia / radius**2
+    torque = 100.0 * radius
+    spin, forces = speed / radius, None
+    for _ in range(int(round(20.0 / dt))):
+        slip = speed - spin * radius
+        forces = tyre_forces(p, TyreState(), v_forward=speed, v_lateral=0.0,
+                             slip_velocity_forward=slip, camber=0.0,
+                             penetration=static_penetration(p, PAPER_VERTICAL_LOAD),
+                             penetration_rate=0.0, wheel_radius=radius, spin_sign=1.0, dt=dt,
+                             slip_mass=slip_mass, spin_torque=torque)
+        rolling_moment = forces.vertical_force * forces.application_forward
+        spin += dt * (torque - forces.longitudinal_force * radius - rolling_moment) \
+            / spin_inertia
+    expected = torque / radius - p.rolling_resistance * forces.vertical_force
+    assert forces.longitudinal_force == pytest.approx(expected, rel=1e-6)
+    damping = p.longitudinal_stiffness_per_load * forces.vertical_force / speed
+    assert speed - spin * radius == pytest.approx(-expected / damping, rel=1e-6)
+
+
 def test_magic_formula_peaks_at_friction_limit():
     """The saturating option has the linear slope at zero and peaks at mu F_z
     (peak friction about 1, VTI report 952)."""

@@ -222,3 +222,39 @@ class AutomaticShifter:
         self.gear_index = target
         self._last_shift = time
         return True
+
+
+class GearShifting:
+    """The rider's gear changes as a plant load: an ``AutomaticShifter`` (53/39 x 11-28,
+    cadence kept in 85-95 rpm) fed the plant's crank rate before every step, setting
+    ``plant.set_gear_ratio`` when it shifts. The first call puts the gear nearest the band's
+    middle for the present wheel rate. Crank torque comes from
+    ``workbench.controllers.PowerInput`` (P / omega), so the crank rate has no pedalling
+    ripple to average (the pedalling rider's ``rider_load.CrankRateShifting`` averages it over
+    a revolution).
+
+    ``time`` is the load's own clock (s, the sum of the steps it saw), so a plant rebuilt in
+    place keeps the shifter's settle time consistent.
+    """
+
+    def __init__(self, shifter: Any = None) -> None:
+        self.shifter = shifter if shifter is not None else AutomaticShifter()
+        self.time = 0.0
+        self.cadence_rpm = 0.0
+        self._started = False
+
+    @property
+    def gear(self) -> str:
+        """The present gear as chainring x sprocket, e.g. ``53x17``."""
+        return str(self.shifter.gear)
+
+    def apply(self, plant: Any) -> None:
+        """Feed the crank rate to the shifter; set the plant's gear ratio on a shift."""
+        if not self._started:
+            self.shifter.select_for_wheel_rate(float(plant.rear_wheel_rate))
+            plant.set_gear_ratio(self.shifter.ratio)
+            self._started = True
+        self.cadence_rpm = float(plant.rear_wheel_rate) / self.shifter.ratio / RPM
+        if self.shifter.update(self.time, self.cadence_rpm):
+            plant.set_gear_ratio(self.shifter.ratio)
+        self.time += float(plant.dt)

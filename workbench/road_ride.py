@@ -36,6 +36,7 @@ from tqdm import tqdm
 from .aerodynamics import PAPER_AIR_DENSITY, PAPER_CDA, AerodynamicLoad, Wind
 from .braking import GRAVITY, CornerBraking
 from .controllers import BalanceController, PathFollower, PowerInput, SpeedHold, Track
+from .drivetrain import GearShifting
 from .errors import ModelError
 from .lumping import lump_bodies
 from .model_files import Model, load_model
@@ -57,9 +58,9 @@ CORNERING_LIMIT_G = 0.6
 ``workbench.braking``."""
 
 DEFAULT_DT = 0.002
-"""Time step of road rides (s). The tyre model is stable at 4 ms too, but its longitudinal
-slip is taken implicitly and creeps more at longer steps (0.7 % of the drive power at 4 ms,
-0.35 % at 2 ms at 200 W); the steer-step experiment uses 1 ms to resolve the tyre lag."""
+"""Time step of road rides (s). The tyre model is stable at 4 ms too, and its implicit
+longitudinal slip creeps the same at any step (F_x / (C_kappa F_z) of the drive power, 0.3 %
+at 200 W on the flat); the steer-step experiment uses 1 ms to resolve the tyre lag."""
 
 COURSE_DT = 0.005
 """Time step of course rides (s): the 2 km test course of 30 m bends gives the same time to
@@ -134,6 +135,7 @@ class RoadRig:
     balance: BalanceController
     follower: Any
     track: Track | None
+    gears: GearShifting | None = None
     extra: list[Any] = field(default_factory=list)
 
 
@@ -178,8 +180,9 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
              crr: float | None = None, rho: float | None = None, wind: Wind | None = None,
              dt: float = DEFAULT_DT, speed: float = ROLLING_START_SPEED,
              tyres: tuple[Any, Any] | None = None, heading: float = 0.0,
-             lean: bool = False, road: Any = None, follower: str = "turn") -> RoadRig:
-    """Build the plant in tyre mode with tyre, drag, power and balance (and path) loads.
+             lean: bool = False, road: Any = None, follower: str = "turn",
+             gears: bool = True) -> RoadRig:
+    """Build the plant in tyre mode with tyre, drag, power, gear and balance (and path) loads.
 
     ``course`` (a ``workbench.course.Course``) gives the road surface and the path to follow;
     without it the road is flat and the bicycle holds ``heading``. ``cda`` (m^2), ``rho``
@@ -191,7 +194,9 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
     vertical road oscillation, §3.3); by default it follows the course's height.
     ``follower`` picks the path follower on a course: "turn" (``TurnFollower``, designed on
     the tyre plant about its steady turns) or "upright" (``PathFollower``, designed on the
-    upright Whipple model; it loses the line at large lean).
+    upright Whipple model; it loses the line at large lean). ``gears`` has the rider shift
+    (``workbench.drivetrain.GearShifting``, cadence kept in 85-95 rpm), so the crank torque
+    P / omega stays a rider's on a steep climb; without it the model's fixed gear is kept.
     """
     if follower not in FOLLOWERS:
         raise ModelError(f"unknown path follower (expected one of {', '.join(FOLLOWERS)})",
@@ -232,8 +237,10 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
                                      track_start_speed=speed)
     elif track is not None:
         path_follower = PathFollower(balance, track)
-    for load in (tyre_load, aero, power_input, path_follower or balance):
-        plant.add_load(load)
+    shifting = GearShifting() if gears else None
+    for load in (tyre_load, aero, shifting, power_input, path_follower or balance):
+        if load is not None:
+            plant.add_load(load)
     extra = []
     if lean:
         from .rider_load import UpperBodyLean
@@ -241,7 +248,8 @@ def road_rig(model: Model | str, *, power: float | Callable[[float, float], floa
         extra.append(UpperBodyLean(model))
         plant.add_load(extra[-1])
     return RoadRig(plant=plant, tyres=tyre_load, aero=aero, power=power_input,
-                   balance=balance, follower=path_follower, track=track, extra=extra)
+                   balance=balance, follower=path_follower, track=track, gears=shifting,
+                   extra=extra)
 
 
 def straight_track(length: float, heading: float = 0.0) -> Any:

@@ -237,7 +237,7 @@ def tyre_forces(p: TyreParameters, state: TyreState, *, v_forward: float, v_late
                 slip_velocity_forward: float, camber: float, penetration: float,
                 penetration_rate: float, wheel_radius: float, spin_sign: float, dt: float,
                 speed_floor: float = 0.5, slip_mass: float = math.inf,
-                static_load: float | None = None) -> TyreForces:
+                spin_torque: float = 0.0, static_load: float | None = None) -> TyreForces:
     """Advance the tyre's lag states by ``dt`` and return its forces (paper §6.2, eqs. 4-5).
 
     Inputs, all in the contact axes: ``v_forward``, ``v_lateral`` the velocity of the
@@ -253,9 +253,14 @@ def tyre_forces(p: TyreParameters, state: TyreState, *, v_forward: float, v_late
     kappa = -V_slip/|V_x| and F_x = C_kappa F_z kappa; overturning moment F_z crown sin gamma;
     rolling resistance moment Crr F_z r against the spin. The longitudinal force is a damper
     on the slip velocity, F_x = -c V_slip with c = C_kappa F_z / |V_x|; given ``slip_mass``
-    m (kg, the wheel's I_spin / r^2) it is taken implicitly (backward Euler on the slip
-    velocity, F_x = -c V_slip / (1 + c dt / m)), which is stable at any step and tends to
-    the explicit force as dt -> 0. ``static_load`` (N), when given, is the load the lateral
+    m (kg, the wheel's I_spin / r^2) it is taken implicitly, by backward Euler on the wheel's
+    spin over the step: I w' = tau - F_x r - M_rr gives the slip velocity at the step's end
+    V+ = (V_slip + dt (Crr F_z s - tau / r) / m) / (1 + c dt / m) (s the spin sign, ``spin_torque``
+    tau the hub torque the loads apply this step, drive positive, in N m) and F_x = -c V+.
+    Stable at any step, and in steady rolling it gives the exact creep V = -F_x / c whatever
+    the step (dropping tau, F_x = -c V_slip / (1 + c dt / m), the tyre crept (1 + c dt / m)
+    times too much: 30 times on a 12 % climb at 2 m/s with 8 ms steps, a quarter of the power
+    lost). ``static_load`` (N), when given, is the load the lateral
     stiffnesses are taken at while the tyre touches the road: the paper's assumption (§6.4,
     "the vertical tyre load was taken as the static bicycle/rider weight on the front/rear
     wheel and ignored variances due to motion"). It also removes a non-conservative coupling
@@ -278,7 +283,9 @@ def tyre_forces(p: TyreParameters, state: TyreState, *, v_forward: float, v_late
     twisting_moment = -p.twisting_stiffness_per_load * lateral_load * camber
     kappa = -slip_velocity_forward / speed
     slip_damping = p.longitudinal_stiffness_per_load * fz / speed
-    longitudinal = (-slip_damping * slip_velocity_forward
+    offset_forward = p.rolling_resistance * wheel_radius * spin_sign
+    spin_change = dt * (fz * offset_forward - spin_torque) / (wheel_radius * slip_mass)
+    longitudinal = (-slip_damping * (slip_velocity_forward + spin_change)
                     / (1.0 + slip_damping * dt / slip_mass))
     slip_force = state.slip_force
     lateral = slip_force + camber_force
@@ -296,7 +303,6 @@ def tyre_forces(p: TyreParameters, state: TyreState, *, v_forward: float, v_late
             lateral, slip_force, camber_force = (lateral * shrink, slip_force * shrink,
                                                  camber_force * shrink)
             longitudinal *= shrink
-    offset_forward = p.rolling_resistance * wheel_radius * spin_sign
     offset_lateral = -p.crown_radius * math.sin(camber)
     return TyreForces(
         vertical_force=fz, longitudinal_force=longitudinal, lateral_force=lateral,

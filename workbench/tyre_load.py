@@ -48,7 +48,12 @@ class TyreContactLoad:
     defaults where it is absent). After each ``apply``: ``forces[wheel]`` (``TyreForces``),
     ``lateral_slip_velocity[wheel]`` (m/s, contact sliding to the left positive) and
     ``power`` (W, the total power of the tyre forces on the wheel bodies).
+    It runs after the plant's other loads (``reads_torques``): the longitudinal slip is
+    implicit in the wheel's spin and takes the hub torques of the step
+    (``BicyclePlant.wheel_spin_torque``).
     """
+
+    reads_torques = True
 
     def __init__(self, model: Any = None, *, rear: TyreParameters | None = None,
                  front: TyreParameters | None = None, static_lateral_load: bool = True
@@ -141,8 +146,9 @@ class TyreContactLoad:
             wheel = contact.wheel
             inputs = self._inputs(plant, contact)
             forces = tyre_forces(self.parameters[wheel], self.states[wheel], dt=dt,
-                                 slip_mass=spin_mass[wheel], static_load=static_load[wheel],
-                                 **inputs)
+                                 slip_mass=spin_mass[wheel],
+                                 spin_torque=plant.wheel_spin_torque(wheel),
+                                 static_load=static_load[wheel], **inputs)
             self.forces[wheel] = forces
             velocity = contact.contact_velocity
             normal_velocity = -inputs["penetration_rate"]

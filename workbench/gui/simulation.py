@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from ..bodies import RigidBody, benchmark_bodies
 from ..coordinates import steer_axis_world
+from ..drivetrain import GearShifting
 from ..errors import ModelError
 from ..model_files import Model
 from .events import Event, Push, Reset, SetValue
@@ -263,44 +264,6 @@ class StepSteerRider:
             self.balance.apply(plant)
 
 
-class GearShifting:
-    """The rider's gear changes as a plant load: an ``AutomaticShifter``
-    (``workbench.drivetrain``: 53/39 x 11-28, cadence kept in 85-95 rpm) fed the plant's crank
-    rate before every step, setting ``plant.set_gear_ratio`` when it shifts. The first call
-    puts the gear nearest the band's middle for the present wheel rate. Crank torque comes
-    from ``PowerInput`` (P / omega), so the crank rate has no pedalling ripple to average.
-
-    ``time`` is the load's own clock (s, the sum of the steps it saw), so a plant rebuilt in
-    place keeps the shifter's settle time consistent.
-    """
-
-    def __init__(self, shifter: Any = None) -> None:
-        from ..drivetrain import AutomaticShifter
-
-        self.shifter = shifter if shifter is not None else AutomaticShifter()
-        self.time = 0.0
-        self.cadence_rpm = 0.0
-        self._started = False
-
-    @property
-    def gear(self) -> str:
-        """The present gear as chainring x sprocket, e.g. ``53x17``."""
-        return str(self.shifter.gear)
-
-    def apply(self, plant: Any) -> None:
-        """Feed the crank rate to the shifter; set the plant's gear ratio on a shift."""
-        from ..drivetrain import RPM
-
-        if not self._started:
-            self.shifter.select_for_wheel_rate(float(plant.rear_wheel_rate))
-            plant.set_gear_ratio(self.shifter.ratio)
-            self._started = True
-        self.cadence_rpm = float(plant.rear_wheel_rate) / self.shifter.ratio / RPM
-        if self.shifter.update(self.time, self.cadence_rpm):
-            plant.set_gear_ratio(self.shifter.ratio)
-        self.time += float(plant.dt)
-
-
 class RiderLoads:
     """The riding scenarios' tyres, rider and air, as plant loads: the slip-based tyre forces
     (``workbench.tyre_load.TyreContactLoad``, paper §6), the gain-scheduled LQR balance steer
@@ -314,7 +277,7 @@ class RiderLoads:
         from ..tyre_load import TyreContactLoad
 
         self.attached = rig is not None
-        self.gears = GearShifting()
+        self.gears = rig.gears if rig is not None else GearShifting()
         if rig is not None:  # a course rig (``road_ride.road_rig``) has its loads on already
             self.tyres, self.balance, self.steering = rig.tyres, rig.balance, rig.follower
             self.power, self.air = rig.power, rig.aero
@@ -426,7 +389,6 @@ class Simulation:
                        wind=Wind.constant(settings.wind_speed, settings.wind_from_deg),
                        dt=max(self.base_dt, COURSE_DT), speed=settings.launch_speed)
         self.rider = RiderLoads(model, settings, rig=rig)
-        rig.plant.add_load(self.rider.gears)
         rig.plant.add_load(CornerBraking(rig.track, rig.power,
                                          lateral_limit=CORNERING_LIMIT_G * GRAVITY))
         self.prediction = None

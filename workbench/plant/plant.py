@@ -454,6 +454,15 @@ class BicyclePlant:
                              field="joint", value=joint)
         self._tau[self.dof[joint]] += torque
 
+    def wheel_spin_torque(self, wheel: str) -> float:
+        """The torque (N m) the loads have applied so far this step about ``wheel``'s hub
+        ("rear" or "front"), positive driving it forward: the hub torque, and on the rear
+        wheel a torque on a crank body through the transmission, tau_crank / gear_ratio."""
+        torque = float(self._tau[self.dof[f"{wheel}_hub"]])
+        if wheel == "rear" and "crank" in self.dof:
+            torque += float(self._tau[self.dof["crank"]]) / self.gear_ratio
+        return torque
+
     # ------------------------------------------------------------------ dynamics
     def _spring_forces(self, q: NDArray[np.float64], qd: NDArray[np.float64]
                        ) -> NDArray[np.float64]:
@@ -758,14 +767,18 @@ class BicyclePlant:
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps of ``dt`` (fewer if the bicycle falls or the run diverges).
 
-        Before every step each load's ``apply(plant)`` runs; its forces act for that step."""
+        Before every step each load's ``apply(plant)`` runs; its forces act for that step.
+        Loads run in the order added, except those with a true ``reads_torques`` attribute
+        (the tyres, whose slip reads ``wheel_spin_torque``), which run after the others."""
         if self.status != "running":
             return
         fast = self.stepper == "fast"
         crank_body = "crank" in self.dof
         with silenced_stderr(), np.errstate(all="ignore"):
+            loads = sorted(self.loads, key=lambda load: bool(getattr(load, "reads_torques",
+                                                                        False)))
             for _ in range(int(n)):
-                for load in self.loads:
+                for load in loads:
                     load.apply(self)
                 crank_rate = 0.0 if crank_body else self.crank_rate
                 try:
