@@ -68,3 +68,31 @@ def test_path_follower_stable_on_tyres(name, speed):
                                  controller=follower)
     eig = lin.eigenvalues(speed)
     assert eig.real.max() < 1e-3  # the cyclic coordinates give zeros to ~1e-5
+
+
+def test_tyre_stability_command_reports_both_models(capsys, tmp_path):
+    """``workbench tyre-stability``: stiff tyres give the rolling model's weave and capsize
+    speeds (Meijaard 2007: 4.2924, 6.0243 m/s) to 0.01 %; the paper's tyres raise the weave
+    speed above 4.9 m/s and no capsize speed is found to 12 m/s; the plot is written; bad
+    speeds and tyre sets are refused with the field named."""
+    import json
+
+    from workbench.cli import main
+
+    assert main(["tyre-stability", "benchmark", "--tyres", "stiff", "--speeds", "3:8:0.5",
+                 "--json"]) == 0
+    stiff = json.loads(capsys.readouterr().out)
+    assert stiff["rolling"]["weave_speed"] == pytest.approx(BENCHMARK_WEAVE, rel=1e-9)
+    assert stiff["tyre"]["weave_speed"] == pytest.approx(BENCHMARK_WEAVE, rel=1e-4)
+    assert stiff["tyre"]["capsize_speed"] == pytest.approx(BENCHMARK_CAPSIZE, rel=1e-4)
+    assert len(stiff["tyre_weave_real"]) == len(stiff["speeds"]) == 11
+    plot = tmp_path / "tyres.png"
+    assert main(["tyre-stability", "--speeds", "3:12:1", "--json", "--plot", str(plot)]) == 0
+    paper = json.loads(capsys.readouterr().out)
+    assert paper["tyres"] == "model" and paper["tyre"]["weave_speed"] > 4.9
+    assert paper["tyre"]["capsize_speed"] is None and all(c < 0 for c in paper["tyre_capsize"])
+    assert plot.stat().st_size > 10_000
+    assert main(["tyre-stability", "--speeds", "0:5:1"]) == 2
+    assert "field 'speeds'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["tyre-stability", "--tyres", "soft"])

@@ -190,3 +190,109 @@ def critical_speed(lin: TyrePlantLinearisation, mode: str, low: float, high: flo
         raise ModelError(f"the {mode} eigenvalue does not cross zero between {low} and "
                          f"{high} m/s ({a:.3g}, {b:.3g})", field="speeds", value=(low, high))
     return float(brentq(real_part, low, high, xtol=tolerance))
+
+
+TYRE_SETS = ("model", "stiff")
+"""The tyres ``tyre_stability`` can put on a model: its own ``[tyres]`` table (the paper's
+values where absent) or ``stiff_tyres``."""
+
+
+@dataclass(frozen=True)
+class TyreStability:
+    """Weave and capsize of the tyre plant beside the rolling (knife-edge) model's.
+
+    Per speed (m/s): the tyre plant's weave eigenvalue (upper of the pair) and capsize
+    eigenvalue (``tyre_modes``) and the rolling model's (Meijaard 2007; NaN where that mode
+    does not exist at that speed). Critical speeds in m/s, None where the mode does not cross
+    zero in the range: the weave speed where the weave's real part turns negative, the
+    capsize speed where the capsize eigenvalue turns positive.
+    """
+
+    model_name: str
+    tyres: str
+    speeds: NDArray[np.float64]
+    tyre_weave: NDArray[np.complex128]
+    tyre_capsize: NDArray[np.float64]
+    rolling_weave: NDArray[np.complex128]
+    rolling_capsize: NDArray[np.float64]
+    tyre_weave_speed: float | None
+    tyre_capsize_speed: float | None
+    rolling_weave_speed: float | None
+    rolling_capsize_speed: float | None
+
+    def to_json_dict(self) -> dict[str, object]:
+        """The JSON object of ``workbench tyre-stability --json`` (NaN and None as null)."""
+        def number(x: float) -> float | None:
+            return float(x) if x is not None and np.isfinite(x) else None
+
+        def series(values: NDArray) -> list[float | None]:
+            return [number(x) for x in values]
+
+        return {
+            "model": self.model_name, "tyres": self.tyres,
+            "rolling": {"weave_speed": number(self.rolling_weave_speed),
+                        "capsize_speed": number(self.rolling_capsize_speed)},
+            "tyre": {"weave_speed": number(self.tyre_weave_speed),
+                     "capsize_speed": number(self.tyre_capsize_speed)},
+            "speeds": series(self.speeds),
+            "tyre_weave_real": series(self.tyre_weave.real),
+            "tyre_weave_frequency_hz": series(np.abs(self.tyre_weave.imag) / (2 * np.pi)),
+            "tyre_capsize": series(self.tyre_capsize),
+            "rolling_weave_real": series(self.rolling_weave.real),
+            "rolling_weave_frequency_hz": series(np.abs(self.rolling_weave.imag)
+                                                 / (2 * np.pi)),
+            "rolling_capsize": series(self.rolling_capsize),
+        }
+
+
+def _first_crossing(lin: TyrePlantLinearisation, mode: str, speeds: NDArray[np.float64],
+                    values: NDArray[np.float64], falling: bool) -> float | None:
+    """The lowest speed where ``values`` (real parts at ``speeds``) change sign, downwards
+    if ``falling``, refined by ``critical_speed``; None if they do not."""
+    for k in range(len(speeds) - 1):
+        a, b = values[k], values[k + 1]
+        if (a > 0 >= b) if falling else (a < 0 <= b):
+            return critical_speed(lin, mode, float(speeds[k]), float(speeds[k + 1]))
+    return None
+
+
+def tyre_stability(model: Model | str, speeds: NDArray[np.float64], *, tyres: str = "model",
+                   progress: bool = False) -> TyreStability:
+    """Weave and capsize against speed on tyres and on knife-edge wheels (``TyreStability``).
+
+    ``tyres``: "model" (the model's ``[tyres]``, the paper's values by default) or "stiff"
+    (``stiff_tyres``, which must reproduce the rolling model). The tyre plant is linearised
+    numerically at every speed (``TyrePlantLinearisation``); the rolling model's eigenvalues
+    are the benchmark form's (Meijaard 2007, eq. A 1), its critical speeds found as roots.
+    """
+    from tqdm import tqdm
+
+    from .linear_model import eigen
+    from .tyre import tyres_from_model_sections
+
+    if tyres not in TYRE_SETS:
+        raise ModelError(f"unknown tyre set (expected one of {', '.join(TYRE_SETS)})",
+                         field="tyres", value=tyres)
+    model = load_model(model) if isinstance(model, str) else model
+    v = np.asarray(speeds, dtype=float)
+    if v.ndim != 1 or v.size < 2 or not np.all(np.isfinite(v)) or v.min() <= 0.0 \
+            or np.any(np.diff(v) <= 0.0):
+        raise ModelError("speeds must be at least two increasing positive numbers of m/s",
+                         field="speeds", value=np.asarray(speeds).tolist())
+    tyre_pair = (stiff_tyres(), stiff_tyres()) if tyres == "stiff" else \
+        tyres_from_model_sections(model.sections, source=model.source)
+    lin = TyrePlantLinearisation(model, tyre_pair)
+    modes = [tyre_modes(lin, float(speed)) for speed in
+             tqdm(v, desc="tyre plant eigenvalues", unit="speed", disable=not progress)]
+    weave = np.array([m.weave for m in modes])
+    capsize = np.array([m.capsize for m in modes])
+    rolling = eigen(model.benchmark, v)
+    rolling_weave = np.where(rolling.modes[:, 0] == "weave", rolling.eigenvalues[:, 0], np.nan)
+    rolling_capsize = np.where(rolling.modes[:, 2] == "capsize",
+                               rolling.eigenvalues[:, 2].real, np.nan)
+    return TyreStability(
+        model_name=model.name, tyres=tyres, speeds=v, tyre_weave=weave, tyre_capsize=capsize,
+        rolling_weave=rolling_weave, rolling_capsize=rolling_capsize,
+        tyre_weave_speed=_first_crossing(lin, "weave", v, weave.real, falling=True),
+        tyre_capsize_speed=_first_crossing(lin, "capsize", v, capsize, falling=False),
+        rolling_weave_speed=rolling.weave_speed, rolling_capsize_speed=rolling.capsize_speed)
