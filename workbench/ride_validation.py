@@ -369,7 +369,8 @@ def dart_comparison() -> list[Row]:
     (``timetrial.pointmass_like_plant``: no drivetrain loss, no bearing loss, no separate wheel
     drag area, the bicycle model's wheel inertias), so what remains is what the 3D dynamics
     add (tyre slip and rolling losses, steering, bends). Martin's full model (E_c = 0.976,
-    bearings, F_w) is slower by about E_c^(1/3) - 1 = -0.8 % on top, also reported.
+    bearings, F_w) is slower on top (1.1-1.3 %: E_c^(1/3) - 1 = -0.8 %, the rest the bearing
+    and wheel-drag losses), also reported.
     """
     from .course_files import read_course
     from .timetrial import pointmass_like_plant, time_trial
