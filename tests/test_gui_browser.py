@@ -243,6 +243,10 @@ def test_extreme_sliders_never_crash_or_freeze_the_server(browser, workbench, pa
     workbench.events.post(SetValue("scenario", FREE_RIDE))  # wind is modelled here
     wait_for(lambda: workbench.simulation.rider is not None)
     set_slider(page, "Wind speed (m/s)", 20)
+    # Relaunched in the wind: the free ride may fall (in a 20 m/s crosswind, or before the
+    # slider's value arrives), and a fallen bicycle's air load no longer updates.
+    wait_for(lambda: workbench.simulation.settings.wind_speed == 20.0)
+    page.get_by_role("button", name="Reset").click()
 
     def in_strong_wind() -> bool:
         rider = workbench.simulation.rider
