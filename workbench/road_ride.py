@@ -94,7 +94,10 @@ class EnergyAccount:
 
 
 class EnergyMeter:
-    """A load (added last) that integrates the powers the other loads set for each step."""
+    """A load (added last, and run last) that integrates the powers the other loads, the
+    tyres included, set for each step."""
+
+    runs_last = True
 
     def __init__(self, rig: "RoadRig") -> None:
         self.rig = rig

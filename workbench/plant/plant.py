@@ -768,14 +768,15 @@ class BicyclePlant:
         """Advance ``n`` steps of ``dt`` (fewer if the bicycle falls or the run diverges).
 
         Before every step each load's ``apply(plant)`` runs; its forces act for that step.
-        Loads run in the order added, except those with a true ``reads_torques`` attribute
-        (the tyres, whose slip reads ``wheel_spin_torque``), which run after the others."""
+        Loads run in the order added, except those with a true ``runs_last`` attribute, which
+        run after the others, in the order added: the tyres (their slip reads this step's
+        ``wheel_spin_torque``) and meters that read what the other loads set."""
         if self.status != "running":
             return
         fast = self.stepper == "fast"
         crank_body = "crank" in self.dof
         with silenced_stderr(), np.errstate(all="ignore"):
-            loads = sorted(self.loads, key=lambda load: bool(getattr(load, "reads_torques",
+            loads = sorted(self.loads, key=lambda load: bool(getattr(load, "runs_last",
                                                                         False)))
             for _ in range(int(n)):
                 for load in loads:
