@@ -172,3 +172,23 @@ def test_an_altimeter_glitch_is_removed():
     z = np.where((d > 480) & (d < 520), -20.0, 0.0)
     course = Course.from_profile(d, z)
     assert np.abs(course.gradient).max() < 0.01
+
+
+def test_smoothed_line_keeps_straight_ends_in_place():
+    """The riding line of a measured course is smoothed over 10 m (``smoothed_line``); a
+    straight stretch up to either end stays on its points (point-reflected padding), so the
+    distance labels match the line to the finish; a 30 m arc moves inwards by about
+    sigma^2 kappa / 2 = 1.7 m at most (the heading-smoothing's corner cut)."""
+    from workbench.course import smoothed_line
+
+    distance = np.arange(0.0, 200.0, 1.0)
+    x, y = 3.0 * distance / 5.0, 4.0 * distance / 5.0  # a straight line heading 53 deg
+    x_s, y_s, heading, curvature = smoothed_line(distance, x, y, 10.0)
+    assert np.max(np.hypot(x_s - x, y_s - y)) < 1e-9
+    assert np.allclose(heading, np.arctan2(4.0, 3.0)) and np.allclose(curvature, 0.0)
+    angle = np.linspace(0.0, np.pi, 95)
+    x_arc, y_arc = 30.0 * np.sin(angle), 30.0 * (1.0 - np.cos(angle))
+    s_arc = 30.0 * angle
+    x_s, y_s, _, _ = smoothed_line(s_arc, x_arc, y_arc, 10.0)
+    inward = 30.0 - np.hypot(x_s, y_s - 30.0)
+    assert 0.0 < inward[47] < 10.0**2 / 30.0 / 2.0 + 0.1

@@ -16,7 +16,7 @@ import warnings
 from .errors import ModelError
 
 COMMANDS = ("eigen", "model", "serve", "linearize", "simulate", "timetrial", "predict",
-            "fit-aero", "validate-rides", "rider", "steer-step", "tyre-stability")
+            "fit-aero", "validate-rides", "rider", "steer-step", "tyre-stability", "ride")
 """Command modules under ``workbench.commands``, in the order ``--help`` lists them."""
 
 

@@ -301,6 +301,21 @@ def _check_steps(step: NDArray[np.float64], max_step_m: float, source: str) -> N
                          source=source, field=f"point[{i + 1}]", value=round(float(step[i]), 1))
 
 
+def _smooth_through_ends(values: NDArray[np.float64], sigma_samples: float
+                         ) -> NDArray[np.float64]:
+    """Gaussian smoothing over ``sigma_samples`` with the ends padded by point reflection
+    (2 v_0 - v_k), so that a straight run up to an end stays where it is: padding with the
+    end value instead pulls the last few sigma of a straight towards the end point (by
+    0.4 sigma at the end), and a course's distance labels and the line's points part by
+    metres there (the finish was reached 4 m early)."""
+    if sigma_samples <= 0.0 or values.size < 3:
+        return values.copy()
+    pad = min(int(4.0 * sigma_samples) + 1, values.size - 1)
+    padded = np.concatenate([2.0 * values[0] - values[pad:0:-1], values,
+                             2.0 * values[-1] - values[-2:-pad - 2:-1]])
+    return gaussian_filter1d(padded, sigma_samples, mode="nearest")[pad:pad + values.size]
+
+
 def line_smoothing(course: object) -> float:
     """How much (m, a Gaussian's standard deviation along distance) the road line of a
     measured course is smoothed for riding it: as much as its heading
@@ -324,7 +339,6 @@ def smoothed_line(distance: NDArray[np.float64], x: NDArray[np.float64],
     """
     spacing = float(np.median(np.diff(distance)))
     sigma = smoothing_m / spacing
-    x_s = gaussian_filter1d(x, sigma, mode="nearest") if sigma > 0 else np.asarray(x)
-    y_s = gaussian_filter1d(y, sigma, mode="nearest") if sigma > 0 else np.asarray(y)
+    x_s, y_s = (_smooth_through_ends(np.asarray(v, dtype=float), sigma) for v in (x, y))
     heading = np.unwrap(np.arctan2(np.gradient(y_s, distance), np.gradient(x_s, distance)))
     return x_s, y_s, heading, np.gradient(heading, distance)

@@ -69,11 +69,14 @@ COURSE_DT = 0.005
 
 @dataclass
 class EnergyAccount:
-    """Energy flows of a run (J): work in by the power input, the work of drag and of the
-    tyres (negative when they take energy), and the change of kinetic and potential energy.
-    ``residual`` = work_in + aero_work + tyre_work - (delta_kinetic + delta_potential)."""
+    """Energy flows of a run (J): work in by the power input, the work of the other joint
+    torques (``control_work``: steer, speed hold, brakes, rider lean), the work of drag and of
+    the tyres (negative when they take energy), and the change of kinetic and potential
+    energy. ``residual`` = work_in + control_work + aero_work + tyre_work
+    - (delta_kinetic + delta_potential)."""
 
     work_in: float = 0.0
+    control_work: float = 0.0
     aero_work: float = 0.0
     tyre_work: float = 0.0
     rolling_work: float = 0.0
@@ -84,13 +87,13 @@ class EnergyAccount:
 
     @property
     def residual(self) -> float:
-        return (self.work_in + self.aero_work + self.tyre_work
+        return (self.work_in + self.control_work + self.aero_work + self.tyre_work
                 - self.delta_kinetic - self.delta_potential)
 
     @property
     def relative_residual(self) -> float:
-        """|residual| / work_in (the power-balance closure)."""
-        return abs(self.residual) / max(abs(self.work_in), 1e-12)
+        """|residual| / (|work_in| + |control_work|) (the power-balance closure)."""
+        return abs(self.residual) / max(abs(self.work_in) + abs(self.control_work), 1e-12)
 
 
 class EnergyMeter:
@@ -106,6 +109,7 @@ class EnergyMeter:
     def apply(self, plant: Any) -> None:
         dt, e, rig = plant.dt, self.energy, self.rig
         e.work_in += rig.power.last_power * dt
+        e.control_work += (plant.joint_power() - rig.power.last_power) * dt
         e.aero_work += rig.aero.power * dt
         e.tyre_work += rig.tyres.power * dt
         e.rolling_work += rig.tyres.power_parts["rolling"] * dt
@@ -125,6 +129,40 @@ class RoadRideResult:
     status: str
     reason: str
     energy: EnergyAccount = field(default_factory=EnergyAccount)
+
+    def summary(self) -> dict[str, Any]:
+        """The figures of ``workbench ride --json`` (SI units, angles in deg; NaN as None):
+        finish time, time ridden, distance, mean and final speed (the last 5 s), lateral
+        tracking error RMS and largest, largest lean and steer, mean power of the power input
+        and of the other joint torques (a speed hold, brakes, steering), energy account."""
+        frame = self.frame
+        error = frame.lateral_error.dropna()
+        duration = float(frame.time.iloc[-1] - frame.time.iloc[0])
+
+        def number(value: float) -> float | None:
+            return float(value) if math.isfinite(value) else None
+
+        e = self.energy
+        return {
+            "status": self.status, "reason": self.reason, "time_s": number(self.time_s),
+            "duration_s": duration, "distance_m": float(self.distance_m),
+            "mean_speed_mps": float(self.distance_m) / duration if duration > 0 else None,
+            "final_speed_mps": float(frame.speed[frame.time > frame.time.iloc[-1] - 5.0]
+                                     .mean()),
+            "lateral_error_rms_m": number(math.sqrt(float((error**2).mean())))
+            if len(error) else None,
+            "lateral_error_max_m": number(float(error.abs().max())) if len(error) else None,
+            "max_lean_deg": math.degrees(float(frame.roll.abs().max())),
+            "max_steer_deg": math.degrees(float(frame.steer.abs().max())),
+            "mean_power_w": e.work_in / duration if duration > 0 else None,
+            "mean_control_power_w": e.control_work / duration if duration > 0 else None,
+            "energy": {"work_in_j": e.work_in, "control_work_j": e.control_work,
+                       "aero_work_j": e.aero_work,
+                       "tyre_work_j": e.tyre_work, "rolling_work_j": e.rolling_work,
+                       "slip_work_j": e.slip_work, "delta_kinetic_j": e.delta_kinetic,
+                       "delta_potential_j": e.delta_potential,
+                       "relative_residual": e.relative_residual},
+        }
 
 
 @dataclass

@@ -209,6 +209,7 @@ class BicyclePlant:
         self.status = "running"
         self.status_reason = ""
         self._tau = np.zeros(self.n)
+        self._joint_power = 0.0  # of this step's joint torques, at the step's start
         self._contact_force = {wheel: np.zeros(3) for wheel in WHEELS}
         self._crank_angle = 0.0
         self._world_frame = dart.dynamics.Frame.World()
@@ -285,6 +286,7 @@ class BicyclePlant:
         self.status = "running"
         self.status_reason = ""
         self._tau[:] = 0.0
+        self._joint_power = 0.0
         self._crank_angle = 0.0
         self._impulse = None
         self._solver = None
@@ -448,16 +450,24 @@ class BicyclePlant:
             raise ModelError("torque must be finite", field=joint, value=torque)
         if joint == "crank" and "crank" not in self.dof:
             self._tau[self.dof["rear_hub"]] += torque / self.gear_ratio
+            self._joint_power += torque / self.gear_ratio * self.rear_wheel_rate
             return
         if joint not in self.dof:
             raise ModelError(f"unknown joint (expected one of {', '.join(self.joints)})",
                              field="joint", value=joint)
         self._tau[self.dof[joint]] += torque
+        self._joint_power += torque * float(self.skeleton.getVelocity(self.dof[joint]))
+
+    def joint_power(self) -> float:
+        """The power (W) of the joint torques (``apply_joint_torque``: drive, brakes, steer,
+        rider joints) applied so far this step, sum tau_i q'_i at the step's start."""
+        return self._joint_power
 
     def wheel_spin_torque(self, wheel: str) -> float:
-        """The torque (N m) the loads have applied so far this step about ``wheel``'s hub
-        ("rear" or "front"), positive driving it forward: the hub torque, and on the rear
-        wheel a torque on a crank body through the transmission, tau_crank / gear_ratio."""
+        """The generalised force (N m) the loads have put so far this step on ``wheel``'s hub
+        ("rear" or "front"), positive driving it forward: the hub torque, on the rear wheel a
+        torque on a crank body through the transmission (tau_crank / gear_ratio), and the
+        moment about the axle of any force applied to the wheel."""
         torque = float(self._tau[self.dof[f"{wheel}_hub"]])
         if wheel == "rear" and "crank" in self.dof:
             torque += float(self._tau[self.dof["crank"]]) / self.gear_ratio
@@ -791,6 +801,7 @@ class BicyclePlant:
                     self._diverge(f"singular constraint system at t = {self.time:.4f} s "
                                   f"({error})")
                 self._tau[:] = 0.0
+                self._joint_power = 0.0
                 self.time += self.dt
                 self._version += 1
                 if not crank_body:

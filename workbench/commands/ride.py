@@ -1,0 +1,126 @@
+"""``workbench ride [MODEL]``: ride the 3D tyre plant down a straight road, the 2 km course of
+30 m bends or a course file, and report the ride (JSON), its time series (CSV) and plots."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from ..errors import ModelError
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """Register the ``ride`` command."""
+    parser = subparsers.add_parser(
+        "ride", help="ride the 3D tyre plant: a straight road, the bends course or a course",
+        description="Ride the DART plant on tyres with the balance and path-following "
+                    "controllers at a constant power (or a held speed): 'straight' is a flat "
+                    "road ridden for --duration s, 'bends' the 2 km course of 30 m bends, "
+                    "anything else a course file or a course shipped in courses/.")
+    parser.add_argument("model", nargs="?", default="benchmark",
+                        help="model name or .toml path (default benchmark)")
+    parser.add_argument("--course", default="straight", metavar="straight|bends|COURSE",
+                        help="what to ride (default straight)")
+    parser.add_argument("--power", type=float, metavar="W",
+                        help="crank power in W (default 200, or 0 with --target-speed)")
+    parser.add_argument("--target-speed", type=float, metavar="M/S",
+                        help="hold this speed (drive and brake at the rear hub, on top of "
+                             "--power; courses only)")
+    parser.add_argument("--start-speed", type=float, default=8.0, metavar="M/S",
+                        help="rolling start speed in m/s (default 8)")
+    parser.add_argument("--duration", type=float, default=60.0, metavar="S",
+                        help="time ridden on the straight road in s (default 60)")
+    parser.add_argument("--mass", type=float, metavar="KG", help="total mass (kg)")
+    parser.add_argument("--cda", type=float, metavar="M2", help="drag area CdA (m^2)")
+    parser.add_argument("--crr", type=float, help="rolling resistance coefficient")
+    parser.add_argument("--rho", type=float, metavar="KG/M3", help="air density (kg/m^3)")
+    parser.add_argument("--wind-speed", type=float, default=0.0, metavar="M/S",
+                        help="wind speed in m/s (default 0)")
+    parser.add_argument("--wind-from", type=float, default=0.0, metavar="DEG",
+                        help="bearing the wind blows from in deg, 0 north, 90 east "
+                             "(default 0); the straight road runs east")
+    parser.add_argument("--follower", choices=("turn", "upright"), default="turn",
+                        help="path follower on a course (default turn)")
+    parser.add_argument("--dt", type=float, metavar="S",
+                        help="time step in s (default 0.002 on the straight, 0.005 on courses)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--csv", metavar="FILE", help="write the time series as CSV")
+    parser.add_argument("--plot", metavar="FILE.png", help="write the plot of the ride")
+    parser.set_defaults(run=run)
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """ModelError naming the option of the first non-finite or out-of-range number."""
+    for name in ("power", "start_speed", "duration", "wind_speed", "wind_from", "mass", "cda",
+                 "crr", "rho", "target_speed", "dt"):
+        value = getattr(args, name)
+        if value is not None and not math.isfinite(value):
+            raise ModelError("must be a finite number", field=f"--{name.replace('_', '-')}",
+                             value=value)
+    positive = {"start_speed": args.start_speed, "duration": args.duration,
+                "mass": args.mass, "cda": args.cda, "rho": args.rho,
+                "target_speed": args.target_speed, "dt": args.dt}
+    for name, value in positive.items():
+        if value is not None and value <= 0.0:
+            raise ModelError("must be positive", field=f"--{name.replace('_', '-')}",
+                             value=value)
+    if args.wind_speed < 0.0:
+        raise ModelError("must not be negative", field="--wind-speed", value=args.wind_speed)
+    if args.dt is not None and args.dt > 0.02:
+        raise ModelError("must be at most 0.02 s (the tyres' vertical mode needs short "
+                         "steps)", field="--dt", value=args.dt)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Ride, then print the summary or JSON and write the optional CSV and plot."""
+    from ..aerodynamics import Wind
+    from ..model_files import load_model
+    from ..road_ride import COURSE_DT, DEFAULT_DT, bends_course, constant_power_run, ride_course
+
+    _check_options(args)
+    if args.power is None:
+        args.power = 0.0 if args.target_speed is not None else 200.0
+    model = load_model(args.model)
+    options = dict(mass=args.mass, cda=args.cda, crr=args.crr, rho=args.rho)
+    wind = Wind.constant(args.wind_speed, args.wind_from)
+    course = None
+    if args.course == "straight":
+        if args.target_speed is not None:
+            raise ModelError("a held speed needs a course (bends or a course file)",
+                             field="--target-speed", value=args.target_speed)
+        result = constant_power_run(model, power=args.power, duration=args.duration,
+                                    speed=args.start_speed, wind=wind,
+                                    dt=args.dt or DEFAULT_DT, progress=not args.json,
+                                    **options)
+    else:
+        if args.course == "bends":
+            course = bends_course()
+        else:
+            from ..course_files import read_course
+            from .aero_options import resolve_course_path
+
+            course = read_course(resolve_course_path(args.course))
+        result = ride_course(model, course, power=args.power, wind=wind,
+                             dt=args.dt or COURSE_DT, speed=args.start_speed,
+                             target_speed=args.target_speed, follower=args.follower,
+                             progress=not args.json, **options)
+    if args.csv:
+        result.frame.to_csv(args.csv, index=False)
+    if args.plot:
+        from ..road_ride_plot import plot_road_ride
+
+        plot_road_ride(result, args.plot, title=f"{model.name} on {args.course}",
+                       course=course)
+    summary = {"model": model.name, "course": args.course, **result.summary()}
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(f"{model.name} on {args.course}: {summary['status']} ({summary['reason']})")
+    for key in ("time_s", "duration_s", "distance_m", "mean_speed_mps", "final_speed_mps",
+                "lateral_error_rms_m", "lateral_error_max_m", "max_lean_deg", "max_steer_deg",
+                "mean_power_w"):
+        value = summary[key]
+        print(f"  {key:22} " + ("-" if value is None else f"{value:.3f}"))
+    print(f"  power balance closes to {100 * summary['energy']['relative_residual']:.4f} %")
+    return 0
