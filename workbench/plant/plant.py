@@ -964,7 +964,7 @@ class BicyclePlant:
         centre includes every body fused into it)."""
         if body_name in self.built.nodes:
             return np.asarray(self.built.nodes[body_name].node.getCOM(), dtype=float)
-        node = self._node_of(body_name)
+        self._node_of(body_name)  # ModelError naming an unknown body
         record = self.built.nodes[self.built.body_node[body_name]]
         body = next(b for b in record.bodies if b.name == body_name)
         pose = self._pose(record.name)
