@@ -192,3 +192,25 @@ def test_smoothed_line_keeps_straight_ends_in_place():
     x_s, y_s, _, _ = smoothed_line(s_arc, x_arc, y_arc, 10.0)
     inward = 30.0 - np.hypot(x_s, y_s - 30.0)
     assert 0.0 < inward[47] < 10.0**2 / 30.0 / 2.0 + 0.1
+
+
+def test_track_of_a_coarse_course_follows_its_bend_not_its_chords():
+    """A 30 m bend stored every 5 m: the chords cut it by L^2 / (8 R) = 0.10 m at mid-chord,
+    a sawtooth in the follower's lateral error at the vertex rate (2 Hz at 10 m/s, the
+    weave's frequency). The track is resampled every metre by splines through the points
+    (``course.densified``), so points of the true arc lie on it to 5 mm."""
+    from types import SimpleNamespace
+
+    from workbench.controllers import Track
+
+    radius = 30.0
+    distance = np.arange(0.0, radius * np.pi + 1e-9, 5.0)
+    angle = distance / radius
+    path = SimpleNamespace(distance=distance, x=radius * np.sin(angle),
+                           y=radius * (1.0 - np.cos(angle)), heading=angle,
+                           curvature=np.full_like(angle, 1.0 / radius), synthetic=True)
+    track = Track(path)
+    middle = np.linspace(20.0, 70.0, 101) / radius  # between the stored points too
+    offsets = [track.project(radius * np.sin(a), radius * (1.0 - np.cos(a))).lateral_offset
+               for a in middle]
+    assert np.max(np.abs(offsets)) < 0.005

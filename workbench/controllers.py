@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import solve_continuous_are
 
 from .coordinates import world_roll_steer_to_benchmark
-from .course import line_smoothing, smoothed_line
+from .course import densified, line_smoothing, smoothed_line
 from .errors import ModelError
 from .linear_model import LinearMatrices, linear_matrices
 from .parameters import BenchmarkParameters
@@ -173,7 +173,7 @@ class Track:
     ``TRACK_SMOOTHING_M`` for a synthetic path, whose line is kept as it is, and
     ``workbench.course.line_smoothing`` for a measured one, whose line is smoothed as much,
     as its road surface is), so that they describe the line the lateral offset is measured
-    from.
+    from; the polyline is first resampled every metre (``workbench.course.densified``).
     """
 
     def __init__(self, path: Any, origin: ArrayLike = (0.0, 0.0), *,
@@ -194,10 +194,10 @@ class Track:
         if smoothing_m is None:
             smoothing_m = TRACK_SMOOTHING_M if synthetic else line_smoothing(path)
         if self.distance.size >= 5 and smoothing_m > 0.0:
+            self.distance, x_d, y_d = densified(self.distance, self.x, self.y)
             x_s, y_s, self.heading, self.curvature = smoothed_line(
-                self.distance, self.x, self.y, smoothing_m)
-            if not synthetic:
-                self.x, self.y = x_s, y_s
+                self.distance, x_d, y_d, smoothing_m)
+            self.x, self.y = (x_d, y_d) if synthetic else (x_s, y_s)
         self.segment = np.stack([np.diff(self.x), np.diff(self.y)], axis=1)
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.length = float(self.distance[-1])

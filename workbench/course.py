@@ -24,11 +24,13 @@ points dropped, missing elevation treated as flat or filled in from neighbours).
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.interpolate import CubicSpline
 from scipy.ndimage import gaussian_filter1d, median_filter
 
 from .errors import ModelError
@@ -314,6 +316,27 @@ def _smooth_through_ends(values: NDArray[np.float64], sigma_samples: float
     padded = np.concatenate([2.0 * values[0] - values[pad:0:-1], values,
                              2.0 * values[-1] - values[-2:-pad - 2:-1]])
     return gaussian_filter1d(padded, sigma_samples, mode="nearest")[pad:pad + values.size]
+
+
+RIDING_LINE_SPACING_M = 1.0
+"""Point spacing (m) of the line a rider follows and rides on (``densified``)."""
+
+
+def densified(distance: NDArray[np.float64], x: NDArray[np.float64], y: NDArray[np.float64],
+              spacing_m: float = RIDING_LINE_SPACING_M
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """distance, x, y resampled every ``spacing_m`` or closer by cubic splines in distance
+    through the points (unchanged if they are that close already). A course stored every
+    5 m is a polyline whose chords cut a 30 m bend by L^2 / (8 R) = 0.10 m at mid-chord: a
+    follower measuring its lateral error from the chords sees a sawtooth at the vertex rate
+    (2 Hz at 10 m/s, the weave's frequency) and wobbles through the bend; at 1 m the sag is
+    4 mm and the spline's own error on an arc well under that."""
+    d = np.asarray(distance, dtype=float)
+    if d.size < 4 or np.max(np.diff(d)) <= spacing_m * (1.0 + 1e-9):
+        return d, np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    count = int(math.ceil((d[-1] - d[0]) / spacing_m)) + 1
+    dense = np.linspace(d[0], d[-1], count)
+    return dense, CubicSpline(d, x)(dense), CubicSpline(d, y)(dense)
 
 
 def line_smoothing(course: object) -> float:

@@ -309,7 +309,8 @@ def run(rig: RoadRig, *, duration: float | None = None, distance: float | None =
     """Step a rig until ``duration`` s, ``distance`` m along its track (or ground), or a fall.
 
     Returns the sampled time series (columns: time, x, y, z, distance, speed, roll, steer,
-    yaw, pitch, roll_rate, steer_rate, crank_rate, power, steer_torque, lean_reference,
+    yaw, pitch, roll_rate, steer_rate, crank_rate, power (of the power input), hold_power
+    (of a speed hold, W), steer_torque, lean_reference,
     lateral_error, front/rear slip angle, camber and lateral force, drag force, kinetic and
     potential energy, plus what ``on_sample`` returns) and the energy account.
     """
@@ -372,7 +373,9 @@ def _sample(rig: RoadRig, travelled: float,
            "speed": plant.speed, "roll": plant.roll, "steer": plant.steer, "yaw": plant.yaw,
            "pitch": plant.pitch, "roll_rate": plant.roll_rate,
            "steer_rate": plant.steer_rate, "crank_rate": plant.crank_rate,
-           "power": rig.power.last_power, "steer_torque": rig.balance.last_torque,
+           "power": rig.power.last_power,
+           "hold_power": sum(float(getattr(load, "last_power", 0.0)) for load in rig.extra),
+           "steer_torque": rig.balance.last_torque,
            "lean_reference": rig.balance.roll_reference,
            "lateral_error": (rig.follower.last.lateral_offset
                              if rig.follower and rig.follower.last else math.nan),

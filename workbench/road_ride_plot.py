@@ -35,8 +35,12 @@ def plot_road_ride(result: RoadRideResult, path: str, *, title: str = "",
     speed_axis.set_ylabel("speed (m/s)", color="tab:blue")
     power_axis = speed_axis.twinx()
     power_axis.plot(t, frame.power, color="tab:orange", lw=0.8)
-    power_axis.set_ylabel("power (W)", color="tab:orange")
-    angle_axis.plot(t, np.degrees(frame.roll), label="lean (roll)")
+    if "hold_power" in frame and frame.hold_power.abs().max() > 0.0:
+        power_axis.plot(t, frame.hold_power, color="tab:red", lw=0.8)
+        power_axis.set_ylabel("power input, speed hold (W)", color="tab:orange")
+    else:
+        power_axis.set_ylabel("power (W)", color="tab:orange")
+    angle_axis.plot(t, np.degrees(frame.roll), label="lean (roll, + right)")
     angle_axis.plot(t, np.degrees(frame.steer), label="steer")
     angle_axis.set_ylabel("angle (deg)")
     angle_axis.legend(fontsize=8)

@@ -12,7 +12,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..course import line_smoothing, smoothed_line
+from ..course import densified, line_smoothing, smoothed_line
 from ..errors import ModelError
 
 
@@ -95,11 +95,17 @@ class CourseRoad:
                                         self.x[start + 1] - self.x[start])
         """Direction of travel (rad from +x, counter-clockwise) at the origin point."""
         smoothing = line_smoothing(course)
-        if smoothing > 0.0 and self.distance.size >= 5:
-            # The line the path follower rides (``workbench.controllers.Track``), about the
-            # same raw origin: off a raw GPS line's corner the nearest point jumps along the
-            # course, and on a slope the height under the wheel with it.
-            self.x, self.y, _, _ = smoothed_line(self.distance, self.x, self.y, smoothing)
+        if self.distance.size >= 5:
+            # The line the path follower rides (``workbench.controllers.Track``: resampled
+            # every metre, a measured line smoothed), about the same raw origin: off a raw GPS
+            # line's corner the nearest point jumps along the course, and on a slope the
+            # height under the wheel with it.
+            dense, self.x, self.y = densified(self.distance, self.x, self.y)
+            self.z = np.interp(dense, self.distance, self.z)
+            self.distance = dense
+            if smoothing > 0.0:
+                self.x, self.y, _, _ = smoothed_line(self.distance, self.x, self.y,
+                                                     smoothing)
         self.segment = np.diff(np.stack([self.x, self.y], axis=1), axis=0)
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.gradient = np.diff(self.z) / np.maximum(np.diff(self.distance), 1e-9)
