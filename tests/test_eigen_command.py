@@ -79,3 +79,17 @@ def test_trail_head_angle_and_rider_flags(capsys):
     assert riderless["weave_speed"] < json.loads(capsys.readouterr().out)["weave_speed"]
     assert main(["eigen", "road59", "--head-angle", "95"]) == 2
     assert "head_angle_deg" in capsys.readouterr().err
+
+
+def test_output_piped_into_head_ends_quietly():
+    """``workbench eigen ... | head -1``: the reader closes the pipe after one line of a
+    110 kB table; the command ends with status 0 and no traceback."""
+    import subprocess
+    import sys
+
+    result = subprocess.run(
+        f"{sys.executable} -m workbench eigen benchmark --speeds 0:10:0.01 | head -1; "
+        "exit ${PIPESTATUS[0]}", shell=True, executable="/bin/bash", capture_output=True,
+        text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "Traceback" not in result.stderr and result.stdout.startswith("Meijaard")
