@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
 from ..errors import ModelError
+from ..inertia import check_finite, check_positive
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -52,20 +52,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def _check_options(args: argparse.Namespace) -> None:
     """ModelError naming the option of the first non-finite or out-of-range number."""
-    for name in ("power", "start_speed", "duration", "wind_speed", "wind_from", "mass", "cda",
-                 "crr", "rho", "target_speed", "dt"):
-        value = getattr(args, name)
-        if value is not None and not math.isfinite(value):
-            raise ModelError("must be a finite number", field=f"--{name.replace('_', '-')}",
-                             value=value)
-    positive = {"start_speed": args.start_speed, "duration": args.duration,
-                "mass": args.mass, "cda": args.cda, "rho": args.rho,
-                "target_speed": args.target_speed, "dt": args.dt}
-    for name, value in positive.items():
-        if value is not None and value <= 0.0:
-            raise ModelError("must be positive", field=f"--{name.replace('_', '-')}",
-                             value=value)
-    if args.wind_speed < 0.0:
+    for name in ("power", "wind_from", "crr"):
+        if getattr(args, name) is not None:
+            check_finite(getattr(args, name), source=None, field=f"--{name.replace('_', '-')}")
+    for name in ("start_speed", "duration", "mass", "cda", "rho", "target_speed", "dt"):
+        if getattr(args, name) is not None:
+            check_positive(getattr(args, name), source=None,
+                           field=f"--{name.replace('_', '-')}")
+    if check_finite(args.wind_speed, source=None, field="--wind-speed") < 0.0:
         raise ModelError("must not be negative", field="--wind-speed", value=args.wind_speed)
     if args.dt is not None and args.dt > 0.02:
         raise ModelError("must be at most 0.02 s (the tyres' vertical mode needs short "
