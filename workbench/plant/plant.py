@@ -393,11 +393,21 @@ class BicyclePlant:
 
     # ------------------------------------------------------------------ loads and forces
     def add_load(self, load: Load) -> None:
-        """Add a load (an object with ``apply(plant)``), called before every step."""
+        """Add a load (an object with ``apply(plant)``), called before every step.
+
+        ``loads`` keeps the order they run in: the order added, except that loads with a true
+        ``runs_last`` attribute come after the others, in the order added (the tyres, whose
+        slip reads the step's ``wheel_spin_torque``, and meters that read what the other
+        loads set)."""
         if not callable(getattr(load, "apply", None)):
             raise ModelError("a load needs an apply(plant) method", field="load",
                              value=type(load).__name__)
-        self.loads.append(load)
+        if getattr(load, "runs_last", False):
+            self.loads.append(load)
+            return
+        first_last = next((i for i, other in enumerate(self.loads)
+                           if getattr(other, "runs_last", False)), len(self.loads))
+        self.loads.insert(first_last, load)
 
     def remove_load(self, load: Load) -> None:
         """Remove a load added with ``add_load`` (no error if it is not there)."""
@@ -777,19 +787,15 @@ class BicyclePlant:
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps of ``dt`` (fewer if the bicycle falls or the run diverges).
 
-        Before every step each load's ``apply(plant)`` runs; its forces act for that step.
-        Loads run in the order added, except those with a true ``runs_last`` attribute, which
-        run after the others, in the order added: the tyres (their slip reads this step's
-        ``wheel_spin_torque``) and meters that read what the other loads set."""
+        Before every step each load's ``apply(plant)`` runs, in the order of ``loads`` (see
+        ``add_load``); its forces act for that step."""
         if self.status != "running":
             return
         fast = self.stepper == "fast"
         crank_body = "crank" in self.dof
         with silenced_stderr(), np.errstate(all="ignore"):
-            loads = sorted(self.loads, key=lambda load: bool(getattr(load, "runs_last",
-                                                                        False)))
             for _ in range(int(n)):
-                for load in loads:
+                for load in self.loads:
                     load.apply(self)
                 crank_rate = 0.0 if crank_body else self.crank_rate
                 try:
