@@ -20,6 +20,7 @@ from tab_client import TabClient
 from test_gui_browser import (
     CHROMIUM,
     CHROMIUM_ARGS,
+    OPEN_TIMEOUT_MS,
     PAGES,
     free_port,
     open_page,
@@ -35,6 +36,9 @@ pytestmark = [pytest.mark.browser,
 
 STILL_SECONDS = 60.0
 """How long the page stays paused, then fallen (issue 13: 60 s each)."""
+
+TWO_TAB_VIEWPORT = (640, 480)
+"""Page size of the two-tab test (pixels; SwiftShader's cost grows with them)."""
 
 FRAME_LIMIT = 50 * 1024
 """Largest websocket frame allowed while still (issue 13: frames had grown to 153 KiB)."""
@@ -176,9 +180,13 @@ def test_paused_then_fallen_for_a_minute_the_page_stays_light_and_answers(
 
 def test_two_tabs_have_their_own_trail_and_a_closed_tab_frees_its_simulation(
         browser, classroom, pages):
-    first = open_page(browser, classroom)
+    # Two tabs render WebGL on the CPU (SwiftShader) side by side on two cores: smaller pages,
+    # and every action may wait as long as opening a page may.
+    first = open_page(browser, classroom, viewport=TWO_TAB_VIEWPORT)
+    first.set_default_timeout(OPEN_TIMEOUT_MS)
     first_session = newest_session(classroom)
-    second = open_page(browser, classroom)
+    second = open_page(browser, classroom, viewport=TWO_TAB_VIEWPORT)
+    second.set_default_timeout(OPEN_TIMEOUT_MS)
     second_session = newest_session(classroom)
     assert first_session is not second_session
     set_slider(first, "Trail (m)", 0.05)
