@@ -233,7 +233,7 @@ class TurnLinearisation:
         steer = curvature * b.w * math.cos(roll) / math.cos(b.lam)
         plant = self.plant
         plant.reset(speed=speed, roll=roll, steer=steer)
-        static = self.lin.load._static_loads(plant)
+        static = self.lin.load.static_loads(plant)
         q = plant.skeleton.getPositions()
         qd = plant.skeleton.getVelocities()
         deflection = static["rear"] / self.lin.load.parameters["rear"].vertical_stiffness \

@@ -116,7 +116,7 @@ class TyrePlantLinearisation:
         n = self.n
         # Start from the static deflections F / k (pen > 0, so the tyre forces have slopes),
         # lowering the rear hub and pitching nose down about it.
-        static = self.load._static_loads(plant)
+        static = self.load.static_loads(plant)
         loads = {w: static[w] if static[w] is not None else 0.5 * plant.total_mass * 9.81
                  for w in WHEELS}
         deflection = {w: loads[w] / self.load.parameters[w].vertical_stiffness for w in WHEELS}

@@ -83,12 +83,15 @@ class TyreContactLoad:
         self.static_lateral_load = static_lateral_load
         self._static_load: dict[str, float | None] = {}
 
-    def _static_loads(self, plant: Any) -> dict[str, float | None]:
-        """Static wheel loads (N) from the benchmark's mass distribution, or None each.
+    def static_loads(self, plant: Any) -> dict[str, float | None]:
+        """{"rear": N, "front": N}: the static wheel loads from the benchmark's mass
+        distribution when ``static_lateral_load`` (the paper's §6.4 assumption that the
+        lateral stiffnesses use the static load), else None for each wheel.
 
-        F_front = m g x_T / w, F_rear = m g - F_front, with x_T the total centre of mass ahead
-        of the rear contact (Meijaard 2007 eq. A 4). Used for the lateral stiffnesses when
-        ``static_lateral_load`` (the paper's §6.4 assumption).
+        F_front = m g x_T / w, F_rear = m g - F_front, with m the total mass and x_T its centre
+        of mass ahead of the rear contact (Meijaard 2007 eq. A 4). Computed once per load;
+        the linearisations also start their equilibrium search from these loads' tyre
+        deflections F / k.
         """
         if not self._static_load:
             if not self.static_lateral_load:
@@ -143,7 +146,7 @@ class TyreContactLoad:
         """Per wheel: (steady slip force, steady slip aligning moment, |V_x| / sigma), the
         targets and rate of the relaxation lags x' = (x_ss - x) |V_x| / sigma at the plant's
         current state (for linearising the tyre plant)."""
-        static_load = self._static_loads(plant)
+        static_load = self.static_loads(plant)
         targets = {}
         for contact in plant.wheel_contacts():
             p = self.parameters[contact.wheel]
@@ -171,7 +174,7 @@ class TyreContactLoad:
         total_power = 0.0
         rolling_power = slip_power = vertical_power = 0.0
         spin_mass = self._spin_masses(plant)
-        static_load = self._static_loads(plant)
+        static_load = self.static_loads(plant)
         for contact in plant.wheel_contacts():
             wheel = contact.wheel
             inputs, velocity, forward, lateral, normal = self._kinematics(plant, contact)
