@@ -178,8 +178,8 @@ def test_lean_kinematics_derivatives() -> None:
     lean = UpperBodyLean(model)
     h = 1e-5
     for phi in (-0.05, 0.0, 0.07):
-        c, first, second = lean._centres(phi)
-        plus, minus = lean._centres(phi + h)[0], lean._centres(phi - h)[0]
+        c, first, second = lean.leaned_centres(phi)
+        plus, minus = lean.leaned_centres(phi + h)[0], lean.leaned_centres(phi - h)[0]
         np.testing.assert_allclose(first, (plus - minus) / (2 * h), atol=1e-8)
         np.testing.assert_allclose(second, (plus - 2 * c + minus) / h**2, atol=1e-4)
     assert lean.shift_per_radian > 0.0

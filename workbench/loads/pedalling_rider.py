@@ -347,10 +347,12 @@ class UpperBodyLean:
         self._integral = 0.0
         self._previous_error: float | None = None
 
-    def _centres(self, lean: float) -> tuple[NDArray[np.float64], NDArray[np.float64],
-                                             NDArray[np.float64]]:
-        """Leaned centres (reference frame axes) and their first and second derivatives with
-        respect to the lean: c = o + Rx(phi) (c0 - o)."""
+    def leaned_centres(self, lean: float) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                                   NDArray[np.float64]]:
+        """(c, dc/dphi, d2c/dphi2) of the leaning segments at lean ``phi`` (rad, positive to
+        the right): their centres of mass (n, 3) in the reference frame's axes and the first
+        and second derivatives with respect to the lean, c = o + Rx(phi) (c0 - o) about the
+        lean axis point o (paper §4.3), used for the d'Alembert forces and for drawing."""
         c, s = math.cos(lean), math.sin(lean)
         d = self.centres - self.axis_point
         y, z = d[:, 1], d[:, 2]
@@ -388,7 +390,7 @@ class UpperBodyLean:
         transform = plant.rear_frame_node.getWorldTransform()
         frame_origin = np.asarray(transform.translation())
         reference_origin = plant.built.nodes["rear_frame"].origin
-        position, first, second = self._centres(self.lean)
+        position, first, second = self.leaned_centres(self.lean)
         relative = (second * self.lean_rate ** 2 + first * acceleration) @ rotation.T
         moved = frame_origin + (position - reference_origin) @ rotation.T
         still = frame_origin + (self.centres - reference_origin) @ rotation.T
@@ -439,7 +441,7 @@ def rider_body_poses(plant: Any, rider: PedallingRider,
             poses[name] = (frame_origin + frame_rotation @ (centres[k] - reference_origin),
                            frame_rotation @ rotations[k])
     if lean is not None and lean.enabled:
-        centres = lean._centres(lean.lean)[0]
+        centres = lean.leaned_centres(lean.lean)[0]
         c, s = math.cos(lean.lean), math.sin(lean.lean)
         roll = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
         for k, name in enumerate(UPPER_BODY):
