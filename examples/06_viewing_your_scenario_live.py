@@ -5,7 +5,7 @@ example 02) and hands it to ``workbench.serve``: the browser workbench (viser) d
 with its sliders, plots and eigenvalues, at the URL it prints. The first run is your plant
 with your loads; the workbench launches it at its launch speed and roll rate, and a restart
 builds a fresh plant of the same model. A model name or file, an edited ``Model`` or a
-scenario file (``workbench.scenario.files.load_scenario("scenarios/benchmark_push.toml")``)
+scenario file (``workbench.Scenario.from_toml("scenarios/benchmark_push.toml")``)
 serve the same way.
 
     python examples/06_viewing_your_scenario_live.py [--seconds 60] [--port 8080]

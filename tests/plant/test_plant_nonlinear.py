@@ -12,9 +12,8 @@ from scipy.linalg import expm
 from workbench import load_model
 from workbench.plant import build_plant
 from workbench.reduced.whipple import linear_matrices
-from workbench.scenario.files import load_scenario
-from workbench.scenario.run import simulate
-from workbench.scenario.simulation import run
+from workbench.scenario.scenario import Scenario
+from workbench.scenario.simulation import run, simulate
 
 
 def peak(frame, start: float, stop: float, column: str = "roll") -> float:
@@ -29,7 +28,7 @@ SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 def figure_4():
     """Meijaard 2007 Fig. 4 as shipped in ``scenarios/benchmark_fig4.toml``: 4.6 m/s, roll
     rate 0.5 rad/s, accurate stepper, 5 s."""
-    return run(load_scenario(SCENARIOS / "benchmark_fig4.toml"))
+    return run(Scenario.from_toml(SCENARIOS / "benchmark_fig4.toml"))
 
 
 def linear_roll(speed: float, roll_rate: float, t: np.ndarray) -> np.ndarray:
@@ -102,7 +101,7 @@ def test_below_the_weave_speed_the_same_release_falls():
     """``scenarios/benchmark_slow_fall.toml``: at 3 m/s, below the weave speed, the weave is
     unstable (eigenvalue 1.71 +- 2.32 i, Meijaard 2007 Table 2) and the release grows into a
     fall that ends the run cleanly, at 1.79 s of the scenario's 10."""
-    result = run(load_scenario(SCENARIOS / "benchmark_slow_fall.toml"))
+    result = run(Scenario.from_toml(SCENARIOS / "benchmark_slow_fall.toml"))
     assert result.status == "fallen"
     assert "roll" in result.reason
     assert result.frame["t"].iloc[-1] == pytest.approx(1.787, abs=0.01)
@@ -113,7 +112,7 @@ def test_a_10_newton_push_at_5_mps_dies_away():
     push for 0.1 s at the rear frame disturbs the bicycle (0.2 deg of roll), and the
     disturbance dies away (weave -0.78 +- 4.46 i, capsize -0.32 1/s): in the run's last
     second roll and roll rate are under a tenth of their peaks (measured 0.06)."""
-    result = run(load_scenario(SCENARIOS / "benchmark_push.toml"))
+    result = run(Scenario.from_toml(SCENARIOS / "benchmark_push.toml"))
     frame = result.frame
     assert result.status == "finished"
     disturbed = peak(frame, 0.5, 3.0)

@@ -12,9 +12,8 @@ from workbench.cli.main import main
 from workbench.core.errors import ModelError
 from workbench.scenario.build import road_course, road_surface
 from workbench.scenario.columns import PLANT_COLUMNS
-from workbench.scenario.files import load_scenario
-from workbench.scenario.run import simulate
-from workbench.scenario.simulation import run
+from workbench.scenario.scenario import Scenario
+from workbench.scenario.simulation import run, simulate
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 REQUIRED_COLUMNS = ("t", "roll", "steer", "speed", "kinetic_energy", "potential_energy")
@@ -62,7 +61,7 @@ def test_shipped_scenarios_parse():
         "benchmark_fig4", "benchmark_push", "benchmark_sine_road", "benchmark_slow_fall",
         "road59_undulating_course"]
     for path in files:
-        scenario = load_scenario(path)
+        scenario = Scenario.from_toml(path)
         assert scenario.duration > 0
 
 
@@ -70,7 +69,7 @@ def test_shipped_sine_road_scenario_rides_the_corrugation():
     """``scenarios/benchmark_sine_road.toml``: at 5 m/s over the 5 mm, 2 m sine road with a
     10 N push, the benchmark bicycle stays up and rides the road surface: the rear contact's
     height spans the road's +-5 mm and stays on the road's height under it (to 0.05 mm)."""
-    scenario = load_scenario(SCENARIOS / "benchmark_sine_road.toml")
+    scenario = Scenario.from_toml(SCENARIOS / "benchmark_sine_road.toml")
     result = run(scenario)
     frame = result.frame
     assert result.status == "finished" and frame["t"].iloc[-1] == pytest.approx(4.0)
@@ -85,7 +84,7 @@ def test_shipped_road59_course_scenario_starts_onto_the_course():
     """``scenarios/road59_undulating_course.toml`` (20 s; its first 3 s here, the whole run
     takes about a minute): road59 with its rider on the undulating course with 25 N m on the
     crank stays up, its rear contact on the course height (1e-5 m), and speeds up."""
-    scenario = load_scenario(SCENARIOS / "road59_undulating_course.toml")
+    scenario = Scenario.from_toml(SCENARIOS / "road59_undulating_course.toml")
     result = run(scenario.with_duration(3.0))
     frame = result.frame
     assert result.status == "finished"
@@ -130,7 +129,7 @@ def test_bad_scenarios_are_reported_by_key(tmp_path, capsys, change, field):
 
 def test_missing_scenario_file_is_a_model_error(tmp_path):
     with pytest.raises(ModelError, match="scenario"):
-        load_scenario(tmp_path / "none.toml")
+        Scenario.from_toml(tmp_path / "none.toml")
 
 
 def test_tyre_mode_run_uses_the_model_tyres():
@@ -158,7 +157,7 @@ def test_scenario_on_a_course_profile(tmp_path):
     scenario.write_text(SHORT.replace("[[push]]", '[road]\ntype = "course"\n'
                                       'file = "ramp.csv"\nstart_m = 50.0\n\n[[push]]')
                         .replace("duration = 0.3", "duration = 1.0"))
-    loaded = load_scenario(scenario)
+    loaded = Scenario.from_toml(scenario)
     result = run(loaded)
     frame = result.frame
     assert result.status == "finished"

@@ -185,7 +185,7 @@ def test_one_column_vocabulary_across_commands():
     vocabulary (``docs/run_columns.md``), ``t`` first, and share the plant's columns."""
     from workbench.experiments.pedalling_rides import pedalling_ride
     from workbench.experiments.road_rides import constant_power_run
-    from workbench.scenario.run import simulate
+    from workbench.scenario.simulation import simulate
 
     frames = [simulate("benchmark", speed=5.0, duration=0.02).frame,
               constant_power_run("benchmark", power=200.0, duration=0.04).frame,

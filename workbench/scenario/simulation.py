@@ -6,7 +6,8 @@ browser's scenarios go through it. A ``Simulation`` builds the rig (``workbench.
 steps it (``step(n)``), records a row of the one column vocabulary (``sample()``,
 ``workbench.scenario.columns``) and says how it stands (``status``: ``running`` until it ends
 ``finished``, ``fallen``, ``stalled``, ``blown_up`` or ``time_limit``); ``result()`` is the
-``Run``.
+``Run``. ``simulate(model, speed=, duration=, ...)`` is the ``Scenario`` of a released
+bicycle from keywords, run, for scripts and tests that need no scenario file.
 
 A run ends at its duration (``finished``), at its finish distance (``finished``, with the
 finish time interpolated back over the overshoot), at its time cap before the finish
@@ -18,7 +19,7 @@ for a run with a rider, when it stalls (upright below
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Iterable
 
 import numpy as np
 import pandas as pd
@@ -34,7 +35,9 @@ from ..core.run_status import (
 from ..loads.energy_meter import EnergyAccount, EnergyMeter
 from .build import PlantFactory, Rig, build
 from .columns import ordered, rig_row
-from .parts import kind_name
+from ..model.files import Model
+from ..plant.road_surface import FlatRoad, RoadSurface
+from .parts import CONTACTS, STEPPERS, Disturbances, InitialState, ModelChoice, Push, kind_name
 from .result import Run
 from .scenario import Scenario
 
@@ -191,3 +194,27 @@ def run(scenario: Scenario, *, progress: bool = False,
     """Run ``scenario`` to its end (the module docstring says when that is) and return the
     ``Run``: a row at the start, one every ``sample_interval`` and one at the end."""
     return Simulation(scenario, plant_factory=plant_factory, progress=progress).finish()
+
+
+def simulate(model: Model | str, *, speed: float, duration: float, roll: float = 0.0,
+             steer: float = 0.0, roll_rate: float = 0.0, steer_rate: float = 0.0,
+             dt: float = 0.001, stepper: str = "fast", contact: str = "rolling",
+             road: RoadSurface | None = None, pushes: Iterable[Push] = (),
+             steer_torque: float = 0.0, crank_torque: float = 0.0,
+             sample_interval: float | None = None, progress: bool = False,
+             heading: float | None = None) -> Run:
+    """Run the plant for ``duration`` s from an initial state (rad, rad/s, m/s) with
+    ``pushes`` and whole-run ``steer_torque`` and ``crank_torque`` (N m); ``contact="tyre"``
+    puts it on the model's ``[tyres]``. The ``Scenario`` of these keywords, run."""
+    choice = ModelChoice(name=model) if isinstance(model, str) else \
+        ModelChoice(name=model.name, loaded=model)
+    scenario = Scenario(
+        model=choice,
+        initial=InitialState(speed=speed, roll=roll, steer=steer, roll_rate=roll_rate,
+                             steer_rate=steer_rate, heading=heading),
+        road=road if road is not None else FlatRoad(),
+        disturbances=Disturbances(pushes=tuple(pushes), steer_torque=steer_torque,
+                                  crank_torque=crank_torque),
+        contact=CONTACTS[contact](), stepper=STEPPERS[stepper](), dt=dt, duration=duration,
+        sample_interval=sample_interval)
+    return run(scenario, progress=progress)
