@@ -125,8 +125,8 @@ def road_course(scenario: Scenario) -> Any:
         return bends_course()
     if not isinstance(road, CourseRoadSpec):
         return None
-    if road.course is not None:
-        return road.course
+    if road.file is None:
+        return road.inline_course(scenario.source)
     candidates = [scenario.directory / road.file, PROJECT_DIR / road.file]
     path = next((c for c in candidates if c.is_file()), None)
     if path is None:
@@ -157,10 +157,10 @@ def air_of(model: Model, cda: float | None, rho: float | None) -> tuple[float, f
 
 def tyres_of(model: Model, contact: TyreContact, crr: float | None) -> tuple[Any, Any]:
     """(rear, front) ``TyreParameters``: the contact's, else the model's ``[tyres]``, with
-    the rolling resistance ``crr`` where given."""
-    rear, front = contact.rear, contact.front
-    if rear is None or front is None:
-        rear, front = tyres_from_model_sections(model.sections, source=model.source)
+    the contact's changes (``TyreContact.tyres``) and then the rolling resistance ``crr``
+    where given."""
+    rear, front = contact.tyres(*tyres_from_model_sections(model.sections,
+                                                           source=model.source))
     if crr is not None:
         if not (math.isfinite(crr) and crr >= 0):
             raise ModelError("rolling resistance must be a non-negative number", field="crr",

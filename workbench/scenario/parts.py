@@ -11,13 +11,17 @@ TOML strings. SI units and radians inside; degrees only where a name says so.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any, Callable
+import bisect
+from dataclasses import dataclass, field, fields
+from typing import Any, Callable, Iterable, Mapping
 
 from ..components.drag import Wind
-from ..components.tyre import TyreParameters
+from ..components.tyre import TyreParameters, tyre_parameters_from_mapping
+from ..core.errors import ModelError
+from ..course.course import DEFAULT_SMOOTHING_M, DEFAULT_SPACING_M, Course
 from ..model.files import Model
 from ..plant.road_surface import FlatRoad, SineRoad
+from .series import check_same_length, checked_series
 
 # -- model ------------------------------------------------------------------------------
 
@@ -65,14 +69,82 @@ class InitialState:
 @dataclass(frozen=True)
 class CourseRoadSpec:
     """A course as the road: its height profile as the surface (a level course rides on a
-    flat road), its line the path a follower follows. ``file`` is a course file (relative to
-    the scenario file or the project; ``workbench.course.course_files.read_course``), or
-    ``course`` a ``workbench.course.course.Course`` in memory; ``start_m`` the course
-    distance placed at the world origin."""
+    flat road), its line the path a follower follows; ``start_m`` is the course distance
+    placed at the world origin. The course is one of:
+
+    - ``file``: a course file (relative to the scenario file or the project;
+      ``workbench.course.course_files.read_course``);
+    - inline points: ``x_m``, ``y_m`` (east, north) with optional ``z_m`` (up; missing: flat)
+      and optional ``distance_m`` (the track's own distance; missing: the horizontal length
+      between the points), ``Course.from_track`` / ``Course.from_points``; or ``distance_m``
+      with ``elevation_m`` alone, a straight course heading east (``Course.from_profile``);
+      ``smoothing_m`` (elevation smoothing, None: the course default 15 m) and ``spacing_m``
+      (resampling, None: 5 m);
+    - ``course``: a ``workbench.course.course.Course`` in memory, whose resampled points
+      become the inline points (``distance_m``, ``x_m``, ``y_m``, ``z_m``, ``smoothing_m`` 0,
+      its ``spacing_m``), so that its scenario file rebuilds the same course.
+    """
 
     file: str | None = None
     start_m: float = 0.0
     course: Any = field(default=None, compare=False, repr=False)
+    distance_m: tuple[float, ...] | None = None
+    x_m: tuple[float, ...] | None = None
+    y_m: tuple[float, ...] | None = None
+    z_m: tuple[float, ...] | None = None
+    elevation_m: tuple[float, ...] | None = None
+    smoothing_m: float | None = None
+    spacing_m: float | None = None
+
+    def __post_init__(self) -> None:
+        given = [name for name in POINT_KEYS if getattr(self, name) is not None]
+        if self.course is not None and not given:
+            c = self.course
+            for name, values in (("distance_m", c.distance), ("x_m", c.x), ("y_m", c.y),
+                                 ("z_m", c.z)):
+                object.__setattr__(self, name, tuple(float(v) for v in values))
+            object.__setattr__(self, "smoothing_m", 0.0)
+            object.__setattr__(self, "spacing_m", float(c.spacing))
+            given = ["distance_m", "x_m", "y_m", "z_m"]
+        if self.file is not None and given:
+            raise ModelError("a course road is a file or inline points, not both",
+                             field="road.file", value=self.file)
+        if self.file is None and not given:
+            raise ModelError("a course road needs file = PATH, inline points (x_m, y_m) or "
+                             "a profile (distance_m, elevation_m)", field="road.file")
+        if given:
+            for name in given:
+                object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+            track = self.x_m is not None or self.y_m is not None
+            if track and (self.x_m is None or self.y_m is None or self.elevation_m is not None):
+                raise ModelError("inline course points are x_m and y_m (with z_m and "
+                                 "distance_m if wanted), or distance_m and elevation_m",
+                                 field="road.x_m" if self.x_m is None else "road.y_m")
+            if not track and (self.distance_m is None or self.elevation_m is None
+                              or self.z_m is not None):
+                raise ModelError("a course profile is distance_m and elevation_m",
+                                 field="road.elevation_m" if self.distance_m is not None
+                                 else "road.distance_m")
+            check_same_length({f"road.{name}": getattr(self, name) for name in given})
+
+    def inline_course(self, source: str = "") -> Course | None:
+        """The ``Course`` of the inline points (the in-memory one if given; None for a
+        file), resampled every ``spacing_m`` with elevation smoothing ``smoothing_m``."""
+        if self.course is not None or self.file is not None:
+            return self.course
+        options = {"spacing": DEFAULT_SPACING_M if self.spacing_m is None else self.spacing_m,
+                   "smoothing_m": DEFAULT_SMOOTHING_M if self.smoothing_m is None
+                   else self.smoothing_m, "source": source, "name": "inline course"}
+        if self.x_m is None:
+            return Course.from_profile(self.distance_m, self.elevation_m, **options)
+        z = self.z_m if self.z_m is not None else [0.0] * len(self.x_m)
+        if self.distance_m is None:
+            return Course.from_points(self.x_m, self.y_m, z, **options)
+        return Course.from_track(self.distance_m, self.x_m, self.y_m, z, **options)
+
+
+POINT_KEYS = ("distance_m", "x_m", "y_m", "z_m", "elevation_m")
+"""The inline point arrays of a ``CourseRoadSpec``."""
 
 
 @dataclass(frozen=True)
@@ -132,16 +204,51 @@ PEDALLING = ("none", "fused", "jointed")
 
 
 @dataclass(frozen=True)
+class RiderPowerTrace:
+    """The rider's power (W) against time from the start of the run (s): ``power_w`` at
+    ``t_s``, linear between samples and held at the first and last value beyond the ends.
+    ``file`` (with ``time_column`` and ``power_column`` for a CSV) is where the samples were
+    read from (``workbench.scenario.trace_files``); a scenario file names the file rather than
+    repeating its samples."""
+
+    t_s: tuple[float, ...]
+    power_w: tuple[float, ...]
+    file: str | None = None
+    time_column: str | None = None
+    power_column: str | None = None
+
+    def __post_init__(self) -> None:
+        t = checked_series(self.t_s, key="power_trace.t_s", quantity="start_time_s",
+                           increasing=True)
+        p = checked_series(self.power_w, key="power_trace.power_w", quantity="power_w")
+        check_same_length({"power_trace.t_s": t, "power_trace.power_w": p})
+        object.__setattr__(self, "t_s", t)
+        object.__setattr__(self, "power_w", p)
+
+    def __call__(self, time: float, distance: float = 0.0) -> float:
+        """P(t) in W (the crank power's and the pedalling rider's power of time; the
+        distance is not used): linear interpolation between the samples."""
+        t, p = self.t_s, self.power_w
+        if time <= t[0]:
+            return p[0]
+        if time >= t[-1]:
+            return p[-1]
+        i = bisect.bisect_right(t, time) - 1
+        return p[i] + (time - t[i]) / (t[i + 1] - t[i]) * (p[i + 1] - p[i])
+
+
+@dataclass(frozen=True)
 class RiderInputs:
-    """What the rider does: ``power`` (W, constant, or a function of (time s, distance m);
-    None for no drive), ``target_speed`` (m/s: a speed hold on top of the power),
+    """What the rider does: ``power`` (W, constant, a ``RiderPowerTrace`` or any function of
+    (time s, distance m); None for no drive), ``target_speed`` (m/s: a speed hold on top of
+    the power),
     ``pedalling`` (one of ``PEDALLING``), ``lean`` (the upper-body lean of paper §4.3),
     ``cda`` (m^2; None: the model's or the paper's 0.37, or the rider's by posture when
     pedalling), ``crr`` (both tyres' rolling resistance; None: the model's), ``gears``
     (shift to keep the cadence in 85-95 rpm) and ``cornering_limit_g`` (brake before bends
     faster than this lateral acceleration; None: never)."""
 
-    power: float | Callable[[float, float], float] | None = None
+    power: float | RiderPowerTrace | Callable[[float, float], float] | None = None
     target_speed: float | None = None
     pedalling: str = "none"
     lean: bool = False
@@ -233,13 +340,58 @@ class RollingContact:
     """Wheels rolling without slip (holonomic and non-holonomic constraints)."""
 
 
+TyreChanges = tuple[tuple[str, float | bool], ...]
+"""Named ``TyreParameters`` fields and their values, sorted by name."""
+
+
 @dataclass(frozen=True)
 class TyreContact:
     """Tyres (``workbench.loads.tyres.TyreContactLoad``, paper §6): the model's ``[tyres]``,
-    or the given (``rear``, ``front``) ``TyreParameters``."""
+    or the given (``rear``, ``front``) ``TyreParameters``, with ``changes`` to named fields
+    of both and then ``rear_changes`` / ``front_changes`` of one (a mapping or (name, value)
+    pairs; an unknown name is a ModelError listing the valid ones). Changes to a given tyre
+    are folded into it."""
 
     rear: TyreParameters | None = None
     front: TyreParameters | None = None
+    changes: TyreChanges = ()
+    rear_changes: TyreChanges = ()
+    front_changes: TyreChanges = ()
+
+    def __post_init__(self) -> None:
+        for name in ("changes", "rear_changes", "front_changes"):
+            object.__setattr__(self, name, tyre_changes(getattr(self, name),
+                                                        f"contact.{TYRE_TABLES[name]}"))
+        for wheel in ("rear", "front"):
+            given, own = getattr(self, wheel), getattr(self, f"{wheel}_changes")
+            if given is not None and own:
+                object.__setattr__(self, wheel, given.with_changes(**dict(own)))
+                object.__setattr__(self, f"{wheel}_changes", ())
+
+    def tyres(self, model_rear: TyreParameters, model_front: TyreParameters
+              ) -> tuple[TyreParameters, TyreParameters]:
+        """(rear, front): the given tyres (else the model's) with the changes applied."""
+        rear = (self.rear or model_rear).with_changes(**dict(self.changes),
+                                                      **dict(self.rear_changes))
+        front = (self.front or model_front).with_changes(**dict(self.changes),
+                                                         **dict(self.front_changes))
+        return rear, front
+
+
+TYRE_TABLES = {"changes": "tyre", "rear_changes": "rear", "front_changes": "front"}
+"""The scenario file's ``[contact.*]`` table of each ``TyreContact`` change field."""
+
+TYRE_FIELDS = tuple(f.name for f in fields(TyreParameters))
+"""The names a tyre change may name."""
+
+
+def tyre_changes(changes: Mapping[str, Any] | Iterable[tuple[str, Any]], key: str, *,
+                 source: str | None = None) -> TyreChanges:
+    """Checked tyre changes, sorted by name: each name a ``TyreParameters`` field, each value
+    in its range (``workbench.components.tyre.tyre_parameters_from_mapping``)."""
+    table = dict(changes.items() if isinstance(changes, Mapping) else changes)
+    checked = tyre_parameters_from_mapping(table, source=source, prefix=key)
+    return tuple(sorted((name, getattr(checked, name)) for name in table))
 
 
 Contact = RollingContact | TyreContact

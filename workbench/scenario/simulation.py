@@ -33,10 +33,10 @@ from ..core.run_status import (
     time_limit_reason,
 )
 from ..loads.energy_meter import EnergyAccount, EnergyMeter
-from .build import PlantFactory, Rig, build
-from .columns import ordered, rig_row
 from ..model.files import Model
 from ..plant.road_surface import FlatRoad, RoadSurface
+from .build import PlantFactory, Rig, build
+from .columns import ordered, rig_row
 from .parts import CONTACTS, STEPPERS, Disturbances, InitialState, ModelChoice, Push, kind_name
 from .result import Run
 from .scenario import Scenario

@@ -43,19 +43,17 @@ body = "rear_frame"
 
 from __future__ import annotations
 
-import json
 import tomllib
 from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 from ..components.drag import Wind
-from ..core.checks import check_quantity, check_steps
+from ..core.checks import check_steps
 from ..core.errors import ModelError
 from ..model.files import read_toml
 from ..plant.road_surface import FlatRoad, SineRoad
 from .parts import (
-    CONTACTS,
     FOLLOWERS,
     PAPER_STEP_STEER,
     PEDALLING,
@@ -70,11 +68,23 @@ from .parts import (
     ModelChoice,
     Push,
     RiderInputs,
+    RiderPowerTrace,
     StepSteer,
     StraightRoadSpec,
-    TyreContact,
     kind_name,
 )
+from .toml_profiles import (
+    COURSE_KEYS,
+    contact_tables,
+    course_values,
+    power_trace_lines,
+    read_contact,
+    read_course_table,
+    read_power_trace_table,
+    read_wind_table,
+    wind_lines,
+)
+from .toml_values import Reader, toml_lines
 
 STATE_KEYS = {"speed": "scenario_speed_mps", "roll": "lean_rad", "steer": "lean_rad",
               "roll_rate": "rate_radps", "steer_rate": "rate_radps", "heading": "phase_rad",
@@ -90,7 +100,7 @@ MODEL_KEYS = {"name": None, "trail_m": "trail_m", "head_angle_deg": "head_angle_
 ROAD_KEYS = {"flat": {"elevation": "elevation_m"},
              "sine": {"amplitude": "amplitude_m", "wavelength": "wavelength_m",
                       "phase": "phase_rad"},
-             "course": {"file": None, "start_m": "course_distance_m"},
+             "course": COURSE_KEYS,
              "bends": {}, "straight": {"length_m": "course_distance_m"},
              "grade": {"gradient": "grade"}}
 ENVIRONMENT_KEYS = {"rho": "rho_kgm3", "wind_speed_mps": "wind_speed_mps",
@@ -98,48 +108,11 @@ ENVIRONMENT_KEYS = {"rho": "rho_kgm3", "wind_speed_mps": "wind_speed_mps",
 RIDER_NUMBERS = {"power_w": "power_w", "target_speed_mps": "plant_speed_mps",
                  "cda_m2": "cda_m2", "crr": "crr", "cornering_limit_g": "lateral_g"}
 RIDER_FLAGS = ("lean", "gears")
+RIDER_KEYS = (*RIDER_NUMBERS, *RIDER_FLAGS, "pedalling", "power_trace")
 STEP_KEYS = {"start_s": "start_time_s", "angle_deg": "step_steer_deg",
              "rise_s": "start_time_s", "hold_s": "start_time_s"}
 PUSH_KEYS = {"force_n": "force_n", "start_s": "start_time_s", "duration_s": "duration_s"}
 PUSH_AT = ("body", "system")
-
-
-class _Reader:
-    """Checks of one file's values, naming the file in every error."""
-
-    def __init__(self, source: str) -> None:
-        self.source = source
-
-    def error(self, problem: str, key: str, value: Any = None) -> ModelError:
-        return ModelError(problem, source=self.source or None, field=key, value=value)
-
-    def table(self, value: Any, key: str, allowed: Any) -> dict[str, Any]:
-        if not isinstance(value, dict):
-            raise self.error("must be a table", key, value)
-        for name in value:
-            if name not in allowed:
-                raise self.error(f"unknown key (expected {', '.join(allowed)})",
-                                 f"{key}.{name}", value[name])
-        return value
-
-    def number(self, value: Any, quantity: str, key: str) -> float:
-        return check_quantity(value, quantity, source=self.source or None, field=key)
-
-    def numbers(self, table: dict[str, Any], quantities: dict[str, str | None],
-                prefix: str) -> dict[str, float]:
-        return {name: self.number(value, quantities[name], f"{prefix}{name}")
-                for name, value in table.items() if quantities.get(name) is not None}
-
-    def text(self, value: Any, key: str, choices: Any = None) -> str:
-        if not isinstance(value, str) or (choices is not None and value not in choices):
-            expected = f"one of {', '.join(choices)}" if choices is not None else "a string"
-            raise self.error(f"must be {expected}", key, value)
-        return value
-
-    def flag(self, value: Any, key: str) -> bool:
-        if not isinstance(value, bool):
-            raise self.error("must be true or false", key, value)
-        return value
 
 
 def read_parts(path: str | Path) -> dict[str, Any]:
@@ -162,7 +135,7 @@ def parse_parts(text: str, *, source: str = "") -> dict[str, Any]:
 
 def parts_of(data: dict[str, Any], *, source: str) -> dict[str, Any]:
     """The ``Scenario`` fields of a parsed scenario table (see the module docstring)."""
-    r = _Reader(source)
+    r = Reader(source)
     r.table(data, "scenario", TOP_KEYS)
     for key in ("model", "speed"):
         if key not in data:
@@ -178,10 +151,11 @@ def parts_of(data: dict[str, Any], *, source: str) -> dict[str, Any]:
         "model": _model(r, data["model"]), "initial": InitialState(**state),
         "road": _road(r, data.get("road", {"type": "flat"})),
         "environment": _environment(r, data.get("environment", {})),
-        "rider": _rider(r, data.get("rider", {})),
+        "rider": _rider(r, data.get("rider", {}),
+                        Path(source).parent if source else Path.cwd()),
         "controllers": _controllers(r, data.get("controllers", {})),
         "disturbances": _disturbances(r, data, run),
-        "contact": CONTACTS[r.text(data.get("contact", "rolling"), "contact", CONTACTS)](),
+        "contact": read_contact(r, data.get("contact", "rolling")),
         "stepper": STEPPERS[r.text(data.get("stepper", "fast"), "stepper", STEPPERS)](),
         "dt": dt, "duration": run.get("duration"), "finish_m": run.get("finish_m"),
         "sample_interval": run.get("sample_interval"),
@@ -191,7 +165,7 @@ def parts_of(data: dict[str, Any], *, source: str) -> dict[str, Any]:
     return parts
 
 
-def _model(r: _Reader, value: Any) -> ModelChoice:
+def _model(r: Reader, value: Any) -> ModelChoice:
     if isinstance(value, str):
         return ModelChoice(name=value)
     table = r.table(value, "model", MODEL_KEYS)
@@ -201,7 +175,7 @@ def _model(r: _Reader, value: Any) -> ModelChoice:
                        **r.numbers(table, MODEL_KEYS, "model."))
 
 
-def _road(r: _Reader, value: Any) -> Any:
+def _road(r: Reader, value: Any) -> Any:
     if not isinstance(value, dict):
         raise r.error("must be a table", "road", value)
     kind = value.get("type", "flat")
@@ -209,35 +183,47 @@ def _road(r: _Reader, value: Any) -> Any:
         raise r.error(f"unknown road type (expected {', '.join(ROAD_KEYS)})", "road.type",
                       kind)
     table = r.table({k: v for k, v in value.items() if k != "type"}, "road", ROAD_KEYS[kind])
-    numbers = r.numbers(table, ROAD_KEYS[kind], "road.")
     if kind == "course":
-        if "file" not in table:
-            raise r.error("a course road needs file = PATH", "road.file")
-        return CourseRoadSpec(file=r.text(table["file"], "road.file"), **numbers)
+        return read_course_table(r, table)
+    numbers = r.numbers(table, ROAD_KEYS[kind], "road.")
     return {"flat": FlatRoad, "sine": SineRoad, "bends": BendsRoadSpec,
             "straight": StraightRoadSpec, "grade": GradeRoad}[kind](**numbers)
 
 
-def _environment(r: _Reader, value: Any) -> Environment:
-    table = r.table(value, "environment", ENVIRONMENT_KEYS)
+def _environment(r: Reader, value: Any) -> Environment:
+    table = r.table(value, "environment", (*ENVIRONMENT_KEYS, "wind"))
     numbers = r.numbers(table, ENVIRONMENT_KEYS, "environment.")
-    wind = Wind.constant(numbers.get("wind_speed_mps", 0.0), numbers.get("wind_from_deg", 0.0))
+    if "wind" in table:
+        constant = [k for k in ("wind_speed_mps", "wind_from_deg") if k in table]
+        if constant:
+            raise r.error("a wind profile ([environment.wind]) replaces the constant wind",
+                          f"environment.{constant[0]}", table[constant[0]])
+        wind = read_wind_table(r, table["wind"])
+    else:
+        wind = Wind.constant(numbers.get("wind_speed_mps", 0.0),
+                             numbers.get("wind_from_deg", 0.0))
     return Environment(rho=numbers.get("rho"), wind=wind)
 
 
-def _rider(r: _Reader, value: Any) -> RiderInputs:
-    table = r.table(value, "rider", (*RIDER_NUMBERS, *RIDER_FLAGS, "pedalling"))
+def _rider(r: Reader, value: Any, directory: Path) -> RiderInputs:
+    table = r.table(value, "rider", RIDER_KEYS)
     numbers = r.numbers(table, RIDER_NUMBERS, "rider.")
     flags = {name: r.flag(table[name], f"rider.{name}") for name in RIDER_FLAGS
              if name in table}
-    return RiderInputs(power=numbers.get("power_w"), target_speed=numbers.get(
+    power: float | RiderPowerTrace | None = numbers.get("power_w")
+    if "power_trace" in table:
+        if power is not None:
+            raise r.error("a power trace replaces the constant power_w", "rider.power_w",
+                          power)
+        power = read_power_trace_table(r, table["power_trace"], directory)
+    return RiderInputs(power=power, target_speed=numbers.get(
         "target_speed_mps"), pedalling=r.text(table.get("pedalling", "none"),
                                               "rider.pedalling", PEDALLING),
         cda=numbers.get("cda_m2"), crr=numbers.get("crr"),
         cornering_limit_g=numbers.get("cornering_limit_g"), **flags)
 
 
-def _controllers(r: _Reader, value: Any) -> Controllers:
+def _controllers(r: Reader, value: Any) -> Controllers:
     table = r.table(value, "controllers", ("balance", "follower"))
     follower = r.text(table.get("follower", "none"), "controllers.follower",
                       (*FOLLOWERS, "none"))
@@ -245,7 +231,7 @@ def _controllers(r: _Reader, value: Any) -> Controllers:
                        follower=FOLLOWERS[follower]() if follower != "none" else None)
 
 
-def _disturbances(r: _Reader, data: dict[str, Any], run: dict[str, float]) -> Disturbances:
+def _disturbances(r: Reader, data: dict[str, Any], run: dict[str, float]) -> Disturbances:
     pushes = []
     tables = data.get("push", [])
     if not isinstance(tables, list):
@@ -274,75 +260,59 @@ def _disturbances(r: _Reader, data: dict[str, Any], run: dict[str, float]) -> Di
 # -- writing ---------------------------------------------------------------------------------
 
 
-def _value(value: Any, key: str) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(float(value))
-    if isinstance(value, str):
-        return json.dumps(value)
-    raise ModelError("cannot be written to a scenario file (give a number or a file)",
-                     field=key, value=type(value).__name__)
-
-
-def _lines(table: dict[str, Any], prefix: str = "") -> list[str]:
-    return [f"{key} = {_value(value, prefix + key)}" for key, value in table.items()
-            if value is not None]
-
-
 def scenario_text(scenario: Any) -> str:
     """The TOML text of a ``Scenario`` (the module docstring's keys)."""
     s = scenario
     model = s.model
     edits = {k: getattr(model, k) for k in MODEL_KEYS if k != "name"}
-    lines = _lines({"name": s.name or None, "description": s.description or None})
+    lines = toml_lines({"name": s.name or None, "description": s.description or None})
     if all(v is None for v in edits.values()):
-        lines += _lines({"model": model.name})
+        lines += toml_lines({"model": model.name})
     initial = {f.name: getattr(s.initial, f.name) for f in fields(InitialState)}
-    lines += _lines({**initial, "duration": s.duration, "finish_m": s.finish_m, "dt": s.dt,
-                     "stepper": kind_name(s.stepper), "contact": kind_name(s.contact),
-                     "steer_torque": s.disturbances.steer_torque or None,
-                     "crank_torque": s.disturbances.crank_torque or None,
-                     "sample_interval": s.sample_interval})
-    if isinstance(s.contact, TyreContact) and (s.contact.rear or s.contact.front):
-        raise ModelError("tyre parameters given in memory cannot be written to a scenario "
-                         "file (put them in the model's [tyres])", field="contact")
+    lines += toml_lines({
+        **initial, "duration": s.duration, "finish_m": s.finish_m, "dt": s.dt,
+        "stepper": kind_name(s.stepper),
+        "contact": None if contact_tables(s.contact) else kind_name(s.contact),
+        "steer_torque": s.disturbances.steer_torque or None,
+        "crank_torque": s.disturbances.crank_torque or None,
+        "sample_interval": s.sample_interval})
     if any(v is not None for v in edits.values()):
-        lines += ["", "[model]", *_lines({"name": model.name, **edits}, "model.")]
-    lines += ["", "[road]", *_lines({"type": kind_name(s.road), **_road_values(s.road)},
-                                    "road.")]
+        lines += ["", "[model]", *toml_lines({"name": model.name, **edits}, "model.")]
+    lines += ["", "[road]", *toml_lines({"type": kind_name(s.road),
+                                         **_road_values(s.road)}, "road.")]
     wind = s.environment.wind
-    if wind.kind != "constant":
-        raise ModelError("a wind profile cannot be written to a scenario file yet",
-                         field="environment.wind", value=wind.kind)
-    lines += ["", "[environment]", *_lines({"rho": s.environment.rho,
-                                            "wind_speed_mps": wind.speeds[0],
-                                            "wind_from_deg": wind.from_deg[0]},
-                                           "environment.")]
+    constant = wind.kind == "constant"
+    lines += ["", "[environment]", *toml_lines({
+        "rho": s.environment.rho, "wind_speed_mps": wind.speeds[0] if constant else None,
+        "wind_from_deg": wind.from_deg[0] if constant else None}, "environment.")]
+    if not constant:
+        lines += wind_lines(wind)
     rider = s.rider
-    lines += ["", "[rider]", *_lines({
-        "power_w": rider.power, "target_speed_mps": rider.target_speed,
+    trace = rider.power if isinstance(rider.power, RiderPowerTrace) else None
+    lines += ["", "[rider]", *toml_lines({
+        "power_w": rider.power if trace is None else None,
+        "target_speed_mps": rider.target_speed,
         "pedalling": rider.pedalling, "lean": rider.lean, "cda_m2": rider.cda,
         "crr": rider.crr, "gears": rider.gears,
         "cornering_limit_g": rider.cornering_limit_g}, "rider.")]
+    if trace is not None:
+        lines += power_trace_lines(trace)
     follower = s.controllers.follower
-    lines += ["", "[controllers]", *_lines({
+    lines += ["", "[controllers]", *toml_lines({
         "balance": s.controllers.balance,
         "follower": kind_name(follower) if follower is not None else "none"})]
     step = s.disturbances.step_steer
     if step is not None:
-        lines += ["", "[step_steer]", *_lines({f.name: getattr(step, f.name)
-                                               for f in fields(StepSteer)})]
+        lines += ["", "[step_steer]", *toml_lines({f.name: getattr(step, f.name)
+                                                   for f in fields(StepSteer)})]
     for push in s.disturbances.pushes:
-        lines += ["", "[[push]]", *_lines({f.name: getattr(push, f.name)
-                                           for f in fields(Push)}, "push.")]
+        lines += ["", "[[push]]", *toml_lines({f.name: getattr(push, f.name)
+                                                for f in fields(Push)}, "push.")]
+    lines += contact_tables(s.contact)
     return "\n".join(lines) + "\n"
 
 
 def _road_values(road: Any) -> dict[str, Any]:
     if isinstance(road, CourseRoadSpec):
-        if road.file is None:
-            raise ModelError("a course in memory cannot be written to a scenario file (give "
-                             "its file)", field="road.file")
-        return {"file": road.file, "start_m": road.start_m}
+        return course_values(road)
     return {f.name: getattr(road, f.name) for f in fields(road)}
