@@ -39,6 +39,7 @@ from ..core.errors import ModelError
 from ..core.paths import PROJECT_DIR
 from ..course.builders import bends_course, straight_track
 from ..course.course_files import read_course
+from ..loads.jointed_pedalling import JointedPedalling, LeanJointController
 from ..loads.pedalling_rider import PedallingRider, UpperBodyLean, rider_drag
 from ..loads.step_steer import StepSteerLoad
 from ..loads.timed import JointTorque, LateralPush
@@ -47,7 +48,6 @@ from ..model.edits import rider_mass_of, with_rider_mass, with_total_mass
 from ..model.files import Model, load_model
 from ..model.geometry import adjust_geometry
 from ..plant import build_plant
-from ..loads.jointed_pedalling import JointedPedalling, LeanJointController
 from ..plant.road_surface import CourseRoad, FlatRoad
 from .parts import (
     BendsRoadSpec,

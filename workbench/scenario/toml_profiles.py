@@ -43,6 +43,7 @@ from .parts import (
     TyreContact,
     tyre_changes,
 )
+from .series import check_same_length
 from .toml_values import Reader, toml_lines
 from .trace_files import read_power_trace
 
@@ -84,6 +85,7 @@ def read_power_trace_table(r: Reader, value: Any, directory: Path) -> RiderPower
                           table[name])
     t = r.array(table["t_s"], f"{key}.t_s", "start_time_s", increasing=True)
     p = r.array(table["power_w"], f"{key}.power_w", "power_w")
+    r.made(check_same_length, arrays={f"{key}.t_s": t, f"{key}.power_w": p})
     return r.made(RiderPowerTrace, t_s=t, power_w=p)
 
 
@@ -101,6 +103,8 @@ def read_wind_table(r: Reader, value: Any) -> Wind:
     arrays = {name: r.array(table[name], f"{key}.{name}", WIND_KEYS[name],
                             increasing=name == over[0]) for name in (*over, "speed_mps",
                                                                      "from_deg")}
+    r.made(check_same_length, arrays={f"{key}.{name}": values
+                                      for name, values in arrays.items()})
     return r.made(Wind, kind="time" if over[0] == "t_s" else "distance",
                   points=arrays[over[0]], speeds=arrays["speed_mps"],
                   from_deg=arrays["from_deg"])

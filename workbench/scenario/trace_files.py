@@ -40,7 +40,7 @@ def read_power_trace(file: str, directory: Path, *, time_column: str | None = No
     suffix = path.suffix.lower()
     if suffix == ".csv":
         t, p = _csv_columns(path, time_column or DEFAULT_TIME_COLUMN,
-                            power_column or DEFAULT_POWER_COLUMN, key)
+                            power_column or DEFAULT_POWER_COLUMN, key, source)
     elif suffix in RIDE_SUFFIXES:
         if time_column is not None or power_column is not None:
             raise ModelError("a ride file's power is its power column: time_column and "
@@ -66,26 +66,27 @@ def read_power_trace(file: str, directory: Path, *, time_column: str | None = No
                          value=error.value) from None
 
 
-def _csv_columns(path: Path, time_column: str, power_column: str, key: str
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    """The two named columns of a CSV file as floats; ModelError naming a missing column or
-    the first row that is not two numbers."""
+def _csv_columns(path: Path, time_column: str, power_column: str, key: str,
+                 source: str | None) -> tuple[np.ndarray, np.ndarray]:
+    """The two named columns of a CSV file as floats; ModelError (from ``source``, naming
+    the CSV file) for a missing column or the first row that is not two numbers."""
     try:
         table = pd.read_csv(path)
     except (ValueError, OSError, pd.errors.ParserError) as error:
-        raise ModelError(f"not a readable CSV file ({error})", source=str(path),
+        raise ModelError(f"{path.name} is not a readable CSV file ({error})", source=source,
                          field=f"{key}.file") from None
     columns = []
     for name, which in ((time_column, "time_column"), (power_column, "power_column")):
         if name not in table.columns:
-            raise ModelError(f"no column {name!r} (columns: {', '.join(map(str, table.columns))})",
-                             source=str(path), field=f"{key}.{which}", value=name)
+            listed = ", ".join(map(str, table.columns))
+            raise ModelError(f"{path.name} has no column {name!r} (columns: {listed})",
+                             source=source, field=f"{key}.{which}", value=name)
         values = pd.to_numeric(table[name], errors="coerce").to_numpy(float)
         bad = ~np.isfinite(values)
         if bad.any():
             row = int(np.argmax(bad))
-            raise ModelError(f"row {row + 1} of column {name!r} is not a number",
-                             source=str(path), field=f"{key}.{which}",
+            raise ModelError(f"{path.name}: row {row + 1} of column {name!r} is not a number",
+                             source=source, field=f"{key}.{which}",
                              value=table[name].iloc[row])
         columns.append(values)
     return columns[0], columns[1]
