@@ -220,15 +220,17 @@ def test_step_steer_is_defined_once():
 
 
 def test_the_docs_examples_are_scenarios():
-    """docs/scenarios.md: its TOML examples are scenario files (the second one, a crosswind
-    ride on tyres with the paper's step steer, runs its first 0.1 s upright)."""
-    import re
-
+    """docs/scenarios.md: its first two TOML examples are scenario files (the second one, a
+    crosswind ride on tyres with the paper's step steer, runs its first 0.1 s upright); the
+    others (the array and tyre keys) are tables that read in a scenario file."""
     text = (ROOT / "docs" / "scenarios.md").read_text(encoding="utf-8")
     blocks = re.findall(r"```toml\n(.*?)```", text, flags=re.S)
-    assert len(blocks) == 2
+    assert len(blocks) == 7
     push, crosswind = (Scenario.from_text(block, source=str(ROOT / "docs" / "x.toml"))
-                       for block in blocks)
+                       for block in blocks[:2])
+    for block in blocks[2:]:
+        Scenario.from_text('model = "road59"\nspeed = 6.0\nduration = 1.0\n' + block,
+                           source=str(FIXTURES / "scenarios" / "x.toml"))
     assert push == Scenario.from_toml(ROOT / "scenarios" / "benchmark_push.toml")
     assert crosswind.disturbances.step_steer == PAPER_STEP_STEER
     run = loop.run(crosswind.with_duration(0.1))

@@ -16,7 +16,8 @@ duration = 8.0            # s (with finish_m: the time cap)
 finish_m = 2000.0         # m along the road (optional)
 dt = 0.001                # s
 stepper = "fast"          # or "accurate"
-contact = "rolling"       # or "tyre": the model's [tyres] supply the ground forces
+contact = "rolling"       # or "tyre": the model's [tyres] supply the ground forces (or a
+                          # [contact] table with tyre changes)
 steer_torque = 0.0        # N m, whole run
 crank_torque = 0.0        # N m, whole run
 sample_interval = 0.01    # s between recorded rows (default: every step)
@@ -28,8 +29,10 @@ amplitude = 0.005
 wavelength = 2.0
 
 [environment]             # rho (kg/m^3), wind_speed_mps, wind_from_deg (bearing, 0 north)
+                          # or an [environment.wind] profile
 [rider]                   # power_w, target_speed_mps, pedalling ("none", "fused",
-                          # "jointed"), lean, cda_m2, crr, gears, cornering_limit_g
+                          # "jointed"), lean, cda_m2, crr, gears, cornering_limit_g;
+                          # or a [rider.power_trace]
 [controllers]             # balance (true/false), follower ("turn", "upright" or "none")
 [step_steer]              # start_s, angle_deg, rise_s, hold_s (or step_steer = "paper")
 
@@ -39,6 +42,9 @@ start_s = 0.5
 duration_s = 0.1
 body = "rear_frame"
 ```
+
+The array and tyre tables (a power trace, a wind profile, a course by its points, tyre
+changes) are read and written by ``workbench.scenario.toml_profiles``.
 """
 
 from __future__ import annotations
