@@ -94,7 +94,8 @@ class Scenario:
         return cls(**parse_parts(text, source=source))
 
     def to_toml(self) -> str:
-        """The scenario as TOML text (``from_text(to_toml())`` gives it back); ModelError for
-        what a file cannot hold (a power function, a course in memory)."""
+        """The scenario as TOML text (``from_text(to_toml())`` gives it back: a course in
+        memory as its points, a power trace read from a file as that file); ModelError for
+        what a file cannot hold (a power given as any other function)."""
         return scenario_text(self)
 
