@@ -59,7 +59,7 @@ def __getattr__(name: str) -> Any:
         raise AttributeError(f"module 'workbench' has no attribute {name!r}")
     module_name, attribute = PUBLIC[name]
     value = getattr(importlib.import_module(module_name), attribute, None)
-    if value is None or isinstance(value, ModuleType):  # e.g. the submodule scenario/run.py
+    if value is None or isinstance(value, ModuleType):  # a submodule, not the name
         raise AttributeError(f"workbench.{name} is not available yet ({module_name} has no "
                              f"{attribute!r})")
     globals()[name] = value

@@ -9,7 +9,7 @@ the running viser workbench (``workbench.gui.app.Workbench``) back. ``x`` may be
   scenario is that plant, loads included (the workbench then launches it at its launch speed
   and roll rate, as it does every plant); a restart or a changed slider builds a new plant of
   the same model;
-- a scenario (``workbench.scenario.files.load_scenario``, anything with a ``model``): its model,
+- a scenario (``Scenario.from_toml``, anything with a ``model``): its model,
   launched with the scenario's ``roll_rate``.
 
 ``serve`` prints the URL and, with ``block=True`` (the default), serves until ``seconds`` have
