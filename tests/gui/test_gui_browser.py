@@ -20,6 +20,7 @@ from urllib.parse import urlparse
 import numpy as np
 import pytest
 
+from workbench.gui.loop import IDLE_PUBLISH_PERIOD
 from workbench.gui.events import SetValue
 from workbench.gui.simulation import FREE_RIDE, SELF_STABILITY
 
@@ -128,11 +129,14 @@ def set_slider(page, label: str, value: float) -> None:
     box.press("Enter")
 
 
-def assert_still_publishing(workbench, seconds: float = 2.0) -> None:
-    """The loop thread is alive and keeps publishing frames (not frozen)."""
+def assert_still_publishing(workbench, seconds: float = 3.0) -> None:
+    """The loop thread is alive and keeps publishing frames (not frozen): a running
+    simulation at the publish rate, a still one (fallen, paused) once every
+    ``IDLE_PUBLISH_PERIOD`` (issue 13: a still page costs almost nothing, but is not dead)."""
     before = workbench.loop.frames_published
     time.sleep(seconds)
-    assert workbench.loop.alive and workbench.loop.frames_published > before + 5
+    least = int(seconds / IDLE_PUBLISH_PERIOD) - 1
+    assert workbench.loop.alive and workbench.loop.frames_published >= before + least
 
 
 def capture(page, path: Path) -> None:
