@@ -27,7 +27,7 @@ from ..core.errors import ModelError
 from ..core.frames import steer_axis_world
 from ..loads.timed import LateralPush
 from ..model.bodies import RigidBody, benchmark_bodies
-from ..model.edits import rider_mass_of, with_rider_mass
+from ..model.edits import geometry_of, rider_mass_of, with_rider_mass
 from ..model.files import Model
 from ..model.geometry import adjust_geometry
 from ..reduced.martin_pointmass import RiderBike, SteadyWind
@@ -38,7 +38,8 @@ from ..scenario.parts import InitialState
 from ..scenario.scenario import Scenario
 from ..scenario.simulation import Simulation as Session
 from .events import Event, Push, Reset, SetValue
-from .snapshot import Snapshot
+from .run_end import RunEnd
+from .snapshot import Snapshot, format_duration
 
 SELF_STABILITY = "Self-stability"
 
@@ -106,23 +107,9 @@ class Settings:
         return replace(self, **{name: number})
 
 
-def geometry_of(model: Model) -> tuple[float, float]:
-    """(trail in m, head angle in degrees) of a model: c and 90 deg - lam (Meijaard 2007)."""
-    p = model.benchmark
-    return float(p.c), 90.0 - math.degrees(p.lam)
-
-
 def adjusted_model(model: Model, trail: float, head_angle_deg: float) -> Model:
     """``model`` with this trail and head angle (``workbench.model.geometry.adjust_geometry``)."""
     return adjust_geometry(model, trail=trail, head_angle_deg=head_angle_deg)
-
-
-def format_duration(seconds: float) -> str:
-    """Seconds as ``m:ss.s`` (``--`` for NaN: did not finish)."""
-    if not math.isfinite(seconds):
-        return "--"
-    minutes, rest = divmod(seconds, 60.0)
-    return f"{int(minutes)}:{rest:04.1f}"
 
 
 def model_bodies(model: Model) -> list[RigidBody]:
@@ -217,6 +204,7 @@ class Simulation:
         self.rider: RiderLoads | None = None
         self.time_offset = 0.0
         self.distance = 0.0
+        self.end = RunEnd()
         self.model = self._model_for(self.settings)
         self.plant: Any = None
         self.reset()
@@ -307,14 +295,23 @@ class Simulation:
 
     @property
     def running(self) -> bool:
-        """True until the plant reports a fall or a blow-up, or the ride finishes."""
-        return self.plant.status == "running" and self.finished_time is None
+        """True until the plant reports a fall or a blow-up, the steer passes its stop
+        (``STEER_STOP``), or the ride finishes."""
+        return self.plant.status == "running" and self.finished_time is None and \
+            self.end.stopped is None
 
     @property
     def status(self) -> str:
         """``running``, ``fallen``, ``diverged`` or ``finished``."""
+        if self.end.stopped is not None:
+            return self.end.stopped[0]
         return "finished" if self.finished_time is not None and self.plant.status == \
             "running" else str(self.plant.status)
+
+    @property
+    def stop_time(self) -> float | None:
+        """When the run fell or blew up (s, the run's clock); None while running."""
+        return self.end.stop_time
 
     @property
     def bodies(self) -> list[RigidBody]:
@@ -328,6 +325,7 @@ class Simulation:
         self.time_offset = 0.0
         self.distance = 0.0
         self.finished_time = None
+        self.end.reset()
         self.plant = self._build(self.model)
         self.on_model_change(self.model)
 
@@ -386,7 +384,13 @@ class Simulation:
             self.plant.add_load(push)
 
     def flush(self) -> None:
-        """Carry out a pending reset or rebuild (see ``apply``)."""
+        """Carry out a pending reset or rebuild (see ``apply``).
+
+        A new model always becomes ``self.model``, so the next reset launches it whatever the
+        state: a stopped (fallen, blown-up, finished) bicycle keeps its last pose until then,
+        and a running one that cannot carry its state into the new geometry (ModelError, e.g.
+        a pose the new plant refuses) keeps running the old plant until the next reset, with
+        that said in the ModelError raised."""
         model, self.pending_model = self.pending_model, None
         if self.pending_reset:
             self.pending_reset = False
@@ -394,7 +398,15 @@ class Simulation:
                 self.model = model
             self.reset()
         elif model is not None:
-            self.rebuild_keeping_state(model)
+            if not self.running:
+                self.model = model
+                return
+            try:
+                self.rebuild_keeping_state(model)
+            except ModelError as error:
+                self.model = model
+                raise ModelError(f"the new bicycle starts at the next Reset ({error.problem})",
+                                 field=error.field, value=error.value) from None
 
     # -- stepping and drawing -------------------------------------------------------------
     def step(self, n: int = 1) -> None:
@@ -404,9 +416,11 @@ class Simulation:
         if not self.running:
             return
         before = np.asarray(self.plant.position, dtype=float)[:2].copy()
+        start = self.time
         self.session.step(n)
-        after = np.asarray(self.plant.position, dtype=float)[:2]
-        self.distance += float(np.hypot(*(after - before)))
+        moved = np.asarray(self.plant.position, dtype=float)[:2] - before
+        self.distance += float(np.hypot(*moved))
+        self.end.after_step(self.plant, self.time, moved, self.time - start)
         if self.settings.scenario == TIME_TRIAL and self.session.status == "finished":
             self.finished_time = self.time
 
@@ -443,16 +457,19 @@ class Simulation:
                     camber[c.wheel] = float(f.camber)
                     slip[c.wheel] = float(f.slip_angle)
         return Snapshot(
-            time=self.time, status=self.status, reason=str(plant.status_reason or ""),
+            time=self.time, status=self.status,
+            reason=str(plant.status_reason or "") if self.end.stopped is None else
+            self.end.stopped[2],
             body_names=names, body_positions=positions, body_rotations=rotations,
             centre_of_mass=np.asarray(plant.centre_of_mass(), dtype=float),
             steer_axis=self._steer_axis(poses), contact_points=points, contact_forces=forces,
-            roll=float(plant.roll), steer=float(plant.steer), speed=float(plant.speed),
+            roll=float(plant.roll), steer=float(plant.steer), speed=self.end.forward_speed(plant),
             yaw=float(plant.yaw), position=np.asarray(plant.position, dtype=float).copy(),
             distance=self.distance,
             cadence_rpm=float(getattr(plant, "crank_rate", 0.0)) * 60.0 / (2 * math.pi),
             pushing=any(p.active(plant.time, plant.dt) for p in self.pushes),
             readouts=self._readouts(),
+            stop_time=math.nan if self.end.stop_time is None else self.end.stop_time,
             lateral_force=(lateral.get("front", 0.0), lateral.get("rear", 0.0)),
             camber=(camber.get("front", 0.0), camber.get("rear", 0.0)),
             slip=(slip["front"], slip["rear"]))

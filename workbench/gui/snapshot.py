@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -41,3 +42,13 @@ class Snapshot:
     camber: tuple[float, float] = (0.0, 0.0)
     slip: tuple[float, float] = (0.0, 0.0)
     readouts: dict[str, str] = field(default_factory=dict)
+    stop_time: float = math.nan
+    """When the run stopped (fell, blew up), in its own clock; NaN while running."""
+
+
+def format_duration(seconds: float) -> str:
+    """Seconds as ``m:ss.s`` (``--`` for NaN: did not finish)."""
+    if not math.isfinite(seconds):
+        return "--"
+    minutes, rest = divmod(seconds, 60.0)
+    return f"{int(minutes)}:{rest:04.1f}"

@@ -72,3 +72,9 @@ def with_rider_mass(model: Model, mass: float) -> Model:
                    if b.group == "rider" else b for b in model.bodies)
     benchmark = lump_bodies(bodies, model.geometry, g=model.benchmark.g, source=model.source)
     return replace(model, bodies=bodies, benchmark=benchmark)
+
+
+def geometry_of(model: Model) -> tuple[float, float]:
+    """(trail in m, head angle in degrees) of a model: c and 90 deg - lam (Meijaard 2007)."""
+    p = model.benchmark
+    return float(p.c), 90.0 - math.degrees(p.lam)
