@@ -68,6 +68,10 @@ class RollingContacts:
         self.wheel_radius = wheel_radius
         self.road = road
         self.world = dart.dynamics.Frame.World()
+        self.nodes = [(k, wheel_nodes[wheel], wheel_radius[wheel], np.zeros(3))
+                      for k, wheel in enumerate(WHEELS)]
+        """Per wheel: row block, node, radius and the contact offset buffer of the hot
+        path (``velocity_rows``)."""
 
     def wheel_geometry(self, wheel: str, pose: NDArray[np.float64] | None = None
                        ) -> tuple[Any, ...]:
@@ -156,31 +160,43 @@ class RollingContacts:
         target velocities (-a d n); return the largest contact height error (m) before the
         step."""
         world = self.world
-        flat = isinstance(self.road, FlatRoad)
+        road = self.road
+        jacobian = self.skeleton.getLinearJacobian
+        if not isinstance(road, FlatRoad):
+            return self._curved_velocity_rows(rows, target)
+        elevation = road.elevation
         drift = 0.0
-        for k, wheel in enumerate(WHEELS):
-            node = self.wheel_nodes[wheel]
-            radius = self.wheel_radius[wheel]
+        for k, node, radius, offset in self.nodes:
+            # Contact offset -r R^T u, u = unit(e_z - a_z a), written out with floats: the hot
+            # loop's one contact geometry (numpy costs ~1 us per small op).
+            (r00, r01, r02, cx), (r10, r11, r12, cy), (r20, r21, r22, cz), _ = \
+                node.getTransform().matrix().tolist()
+            wx, wy, wz = -r21 * r01, -r21 * r11, 1.0 - r21 * r21
+            scale = -radius / math.sqrt(wx * wx + wy * wy + wz * wz)
+            offset[0] = (r00 * wx + r10 * wy + r20 * wz) * scale
+            offset[1] = (r01 * wx + r11 * wy + r21 * wz) * scale
+            offset[2] = (r02 * wx + r12 * wy + r22 * wz) * scale
+            height = cz + wz * scale - elevation
+            target[3 * k + 2] = -BAUMGARTE_RATE * height
+            rows[3 * k:3 * k + 3] = jacobian(node, offset, world)
+            if height > drift:
+                drift = height
+            elif -height > drift:
+                drift = -height
+        return drift
+
+    def _curved_velocity_rows(self, rows: NDArray[np.float64], target: NDArray[np.float64]
+                              ) -> float:
+        """``velocity_rows`` on a curved road (the contact point from ``contact_point``)."""
+        drift = 0.0
+        for k, node, radius, _ in self.nodes:
             pose = node.getTransform().matrix()
-            if flat:
-                # Contact offset -r R^T u, u = unit(e_z - a_z a), written out with floats:
-                # the hot loop's one contact geometry (numpy costs ~1 us per small op).
-                (r00, r01, r02, cx), (r10, r11, r12, cy), (r20, r21, r22, cz), _ = \
-                    pose.tolist()
-                wx, wy, wz = -r21 * r01, -r21 * r11, 1.0 - r21 * r21
-                scale = -radius / math.sqrt(wx * wx + wy * wy + wz * wz)
-                offset = np.array([(r00 * wx + r10 * wy + r20 * wz) * scale,
-                                   (r01 * wx + r11 * wy + r21 * wz) * scale,
-                                   (r02 * wx + r12 * wy + r22 * wz) * scale])
-                height = cz + wz * scale - self.road.elevation
-                target[3 * k + 2] = -BAUMGARTE_RATE * height
-            else:
-                rotation, centre = pose[:3, :3], pose[:3, 3]
-                point, normal, _, _ = contact_point(centre, rotation[:, 1], radius, self.road)
-                offset = rotation.T @ (point - centre)
-                height = -penetration_depth(point, normal, self.road)
-                target[3 * k:3 * k + 3] = (-BAUMGARTE_RATE * height) * normal
-            rows[3 * k:3 * k + 3] = self.skeleton.getLinearJacobian(node, offset, world)
+            rotation, centre = pose[:3, :3], pose[:3, 3]
+            point, normal, _, _ = contact_point(centre, rotation[:, 1], radius, self.road)
+            offset = rotation.T @ (point - centre)
+            height = -penetration_depth(point, normal, self.road)
+            target[3 * k:3 * k + 3] = (-BAUMGARTE_RATE * height) * normal
+            rows[3 * k:3 * k + 3] = self.skeleton.getLinearJacobian(node, offset, self.world)
             drift = max(drift, abs(height))
         return drift
 

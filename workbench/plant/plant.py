@@ -61,6 +61,7 @@ __all__ = ["BAUMGARTE_RATE", "CONTACTS", "DRIFT_LIMIT", "FALL_ROLL", "FLEX_DOFS"
 
 FALL_ROLL = math.radians(60.0)
 """|roll| past which the bicycle has fallen (the knife-edge model has no meaning beyond)."""
+SIN_FALL_ROLL = math.sin(FALL_ROLL)
 DRIFT_LIMIT = 0.01
 """Contact drift (m, or m/s of material contact-point velocity) past which a rolling run has
 diverged numerically."""
@@ -391,8 +392,8 @@ class BicyclePlant(PlantReadouts):
         if not math.isfinite(float(qd @ qd)):
             self._diverge(f"the state became NaN or infinite at t = {self.time:.4f} s")
             return
-        roll = math.asin(max(-1.0, min(1.0, float(self._pose("rear_frame")[2, 1]))))
-        if abs(roll) > FALL_ROLL:
+        sin_roll = self._sin_roll()
+        if abs(sin_roll) > SIN_FALL_ROLL:
             self.status = "fallen"
             self.status_reason = (f"|roll| passed {math.degrees(FALL_ROLL):.0f} deg at "
                                   f"t = {self.time:.3f} s")
@@ -415,6 +416,18 @@ class BicyclePlant(PlantReadouts):
                 self._diverge(f"{contact.wheel} wheel sank {contact.penetration:.3f} m into "
                               f"the road at t = {self.time:.3f} s")
                 return
+
+    def _sin_roll(self) -> float:
+        """sin(roll) = R[2, 1] of the rear frame's rotation R = exp([r]x), r = q[0:3] the
+        free joint's rotation vector (Rodrigues: R[2, 1] = k_x sin t + k_y k_z (1 - cos t),
+        k = r / t, t = |r|), from the positions alone (cheaper than DART's transform)."""
+        x, y, z = self.skeleton.getPositions()[0:3].tolist()
+        angle_sq = x * x + y * y + z * z
+        if angle_sq < 1e-8:
+            # Series to O(t^4), exact to rounding below t = 1e-4.
+            return x * (1.0 - angle_sq / 6.0) + y * z * (0.5 - angle_sq / 24.0)
+        angle = math.sqrt(angle_sq)
+        return x * math.sin(angle) / angle + y * z * (1.0 - math.cos(angle)) / angle_sq
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps of ``dt`` (fewer if the bicycle falls or the run diverges).

@@ -41,6 +41,7 @@ from ..core.errors import ModelError
 from ..rider.body import rider_pose
 from ..rider.leg_linkage import ANKLE_PROFILE_CRANK_DEG, ANKLE_PROFILE_PLANTARFLEXION_DEG
 from .constraints import BAUMGARTE_RATE
+from .rider_kernel import rider_velocity_rows
 
 if TYPE_CHECKING:
     from .plant import BicyclePlant
@@ -182,6 +183,82 @@ class RiderConstraints:
                                       f"shoulder_{side}_2", f"elbow_{side}")]
         self.n_rows = (ROWS_PER_LEG * len(SIDES) + ROWS_PER_ARM * len(self.arms)
                        + (1 if hold_lean else 0))
+        self._layout_velocity_rows(plant.n)
+
+    def _layout_velocity_rows(self, n: int) -> None:
+        """The index tables and buffers of ``velocity_rows`` (``rider_kernel``): the body
+        nodes read, the points as pairs (a, b) on them, and which rows each pair makes, in
+        the order of ``rows``."""
+        nodes: list[Any] = []
+
+        def node_index(node: Any) -> int:
+            for k, known in enumerate(nodes):
+                if known is node:
+                    return k
+            nodes.append(node)
+            return len(nodes) - 1
+
+        point_node: list[int] = []
+        point_offset: list[NDArray[np.float64]] = []
+
+        def pair(node_a: Any, offset_a: NDArray[np.float64], node_b: Any,
+                 offset_b: NDArray[np.float64]) -> int:
+            point_node.extend([node_index(node_a), node_index(node_b)])
+            point_offset.extend([offset_a, offset_b])
+            return len(point_node) // 2 - 1
+
+        coincident, plane, directions, ankle, phases = [], [], [], [], []
+        frame = node_index(self.frame.node)
+        k = 0
+        for leg in self.legs:
+            coincident.append((k, pair(leg["foot"], leg["foot_offset"], self.crank.node,
+                                       leg["crank_offset"])))
+            plane.append((k + 3, pair(leg["thigh"], leg["knee_offset"], self.frame.node,
+                                      leg["hip_offset"]), frame, frame))
+            directions.append((0.0, 1.0, 0.0))
+            ankle.append((k + 4, leg["ankle"]))
+            phases.append((leg["phase"], leg["reference"]))
+            k += ROWS_PER_LEG
+        for arm in self.arms:
+            upper = node_index(self.upper_body.node)
+            coincident.append((k, pair(arm["forearm"], arm["hand_offset"], arm["front"],
+                                       arm["bar_offset"])))
+            plane.append((k + 3, pair(arm["upper_arm"], arm["elbow_offset"],
+                                      self.upper_body.node, arm["shoulder_offset"]),
+                           upper, upper))
+            directions.append(tuple(arm["normal"]))
+            k += ROWS_PER_ARM
+        lean = [(k, self.lean_dof)] if self.hold_lean else []
+        self._fast_nodes = nodes
+        self._poses = np.zeros((len(nodes), 4, 4))
+        self._jacobians = np.zeros((len(nodes), 6, n))
+        self._tables = (np.array(point_node, dtype=np.int64),
+                        np.array(point_offset, dtype=float).reshape(-1, 3),
+                        np.array(coincident, dtype=np.int64).reshape(-1, 2),
+                        np.array(plane, dtype=np.int64).reshape(-1, 4),
+                        np.array(directions, dtype=float).reshape(-1, 3),
+                        np.array(ankle, dtype=np.int64).reshape(-1, 2),
+                        np.array(phases, dtype=float).reshape(-1, 2),
+                        -1 if self.crank_dof is None else int(self.crank_dof),
+                        np.array(lean, dtype=np.int64).reshape(-1, 2))
+        self._points = np.zeros((len(point_node), 3))
+        self._point_jacobians = np.zeros((len(point_node), 3, n))
+
+    def velocity_rows(self, rows: NDArray[np.float64], target: NDArray[np.float64],
+                      rate: float) -> float:
+        """The rows A of ``rows`` (without bias) written into ``rows`` and the target
+        velocities -rate g into ``target`` at the skeleton's state, in one compiled call
+        (``rider_kernel.rider_velocity_rows``: each body node's pose and world Jacobian read
+        once); returns max |g|."""
+        skel = self.skeleton
+        poses, jacobians = self._poses, self._jacobians
+        world_jacobian = skel.getWorldJacobian
+        for k, node in enumerate(self._fast_nodes):
+            poses[k] = node.getTransform().matrix()
+            jacobians[k] = world_jacobian(node)
+        return rider_velocity_rows(poses, jacobians, *self._tables, skel.getPositions(),
+                                   ANKLE_SPLINE.x, ANKLE_SPLINE.c, rate, self._points,
+                                   self._point_jacobians, rows, target)
 
     def _crank_angle_rate(self, q: NDArray[np.float64], qd: NDArray[np.float64]
                           ) -> tuple[float, float]:
@@ -373,7 +450,4 @@ class RiderLoops:
     def velocity_rows(self, qd: NDArray[np.float64], rows: NDArray[np.float64],
                       target: NDArray[np.float64]) -> float:
         """Rows A with the target velocities -a g; returns the largest error |g|."""
-        rider_rows, errors, _ = self.rider.rows(qd, with_bias=False, rate=BAUMGARTE_RATE)
-        rows[:] = rider_rows
-        target[:] = -BAUMGARTE_RATE * errors
-        return float(np.max(np.abs(errors)))
+        return self.rider.velocity_rows(rows, target, BAUMGARTE_RATE)

@@ -6,7 +6,7 @@
   do not change. It is exact: linearised, it is the Meijaard 2007 model to 1e-12, and the
   energy of the benchmark's Fig. 4 run drifts by ~1e-14 relative in 5 s.
 - ``FastStepper`` (the live workbench): semi-implicit Euler with the constraints at velocity
-  level, one linear solve a step with DART's M. That is route 2 (velocity projection) of
+  level, one linear solve a step with DART's M (compiled: ``kkt.py``). That is route 2 (velocity projection) of
   ``shared/notes/dartpy.md`` folded into the step: first order, energy drift ~5e-5 relative
   over 10 s at 1 ms.
 
@@ -22,10 +22,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import DOP853
-from scipy.linalg.lapack import dgesv
 
 from .constraints import WHEELS
 from .dynamics import PlantDynamics
+from .kkt import solve_velocity_step
 
 
 class FastStepper:
@@ -49,21 +49,18 @@ class FastStepper:
         ordered = ([c for c in dynamics.constraints if not c.velocity_last]
                    + [c for c in dynamics.constraints if c.velocity_last])
         self.m = sum(c.n_rows for c in ordered)
-        self.kkt = np.zeros((n + self.m, n + self.m))
-        self.rhs = np.zeros(n + self.m)
-        rows = self.kkt[n:, :n]
+        self.rows = np.zeros((self.m, n))
+        """A, filled in place by the constraints each step (row blocks in ``blocks``)."""
+        self.target = np.zeros(self.m)
         self.blocks: list[tuple[Any, NDArray[np.float64], NDArray[np.float64]]] = []
         first = 0
         for constraint in ordered:
             last = first + constraint.n_rows
-            self.blocks.append((constraint, rows[first:last], self.rhs[n + first:n + last]))
+            self.blocks.append((constraint, self.rows[first:last], self.target[first:last]))
             first = last
-        # Views and buffers of the hot path (no allocation there but DART's own arrays).
-        self.rows_transposed = rows.T
-        self.upper_right = self.kkt[:n, n:]
-        self.rhs_top = self.rhs[:n]
-        self.free = np.zeros(n)
-        self.momentum = np.zeros(n)
+        # Buffers of the hot path (no allocation there but DART's own arrays).
+        self.work = np.zeros((n + self.m, n + self.m))
+        self.solution = np.zeros(n + self.m)
         self.drift = 0.0
         """Largest constraint position error (m or rad) at the last step's start."""
         self.impulse: NDArray[np.float64] | None = None
@@ -91,22 +88,19 @@ class FastStepper:
             skel.setVelocities(qd + dt * skel.getAccelerations())
             skel.integratePositions(dt)
             return None
-        kkt, rhs = self.kkt, self.rhs
         drift = 0.0
         for constraint, rows, target in self.blocks:
-            drift = max(drift, constraint.velocity_rows(qd, rows, target))
+            error = constraint.velocity_rows(qd, rows, target)
+            if error > drift:
+                drift = error
         self.drift = drift
-        mass = skel.getMassMatrix()
-        kkt[:n, :n] = mass
-        np.negative(self.rows_transposed, out=self.upper_right)
-        free = self.free
-        np.subtract(force, skel.getCoriolisAndGravityForces(), out=free)
-        free *= dt
-        np.matmul(mass, qd, out=self.momentum)
-        np.add(self.momentum, free, out=self.rhs_top)
-        _, _, solution, info = dgesv(kkt, rhs)
+        info = solve_velocity_step(skel.getMassMatrix(), self.rows, self.target, force,
+                                   skel.getCoriolisAndGravityForces(), qd, dt, self.work,
+                                   self.solution)
+        solution = self.solution
         if info != 0:
-            raise np.linalg.LinAlgError(f"dgesv info {info}")
+            self.impulse = None
+            raise np.linalg.LinAlgError(f"singular constraint system (pivot {info})")
         if dynamics.contact_rows:
             self.impulse = solution[n:]
         skel.setVelocities(solution[:n])
