@@ -7,7 +7,13 @@ Steps the benchmark bicycle at 9 m/s four ways: a bare ``World.step`` of the tyr
 skeleton (no loads, no constraint solve: the floor of this design), the tyre plant with only
 the tyre load, the road rig on a flat road at ``DT`` (tyres, drag, gears, power input, LQR
 balance) and the rig with the turn follower on the 30 m bends course at ``COURSE_DT``,
-starting 10 m before the first bend so that the run is in the bends. Building (LQR designs,
+starting 10 m before the first bend so that the run is in the bends (each rig runs the
+``--seconds`` asked: the scenario's duration is set to it). Then road59's jointed rider
+(``rider_joints=True``: legs and arms on their own joints, feet on the pedals by constraint
+rows) pedalling 200 W through its legs (``JointedPedalling``) at 1 ms, rolling without slip,
+against a bare ``World.step`` of its skeleton; it runs ``JOINTED_SECONDS`` (it is not
+balanced: it falls after about 1.7 s). Issue 12 asks 50x real time on the bends course and
+10x real time for the jointed rider at 1 ms. Building (LQR designs,
 course, the follower's designs for the speeds and leans of the ride) is not timed; each
 figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared machine).
 Prints microseconds per step, each as a ratio to the bare step, and how much faster than real
@@ -29,11 +35,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from workbench.course.builders import bends_course
 from workbench.experiments.road_rides import COURSE_DT, road_scenario
 from workbench.scenario.simulation import Simulation
+from workbench.loads.jointed_pedalling import JointedPedalling
 from workbench.loads.tyres import TyreContactLoad
 from workbench.plant import build_plant
 
-DT = 0.004
+DT = COURSE_DT
 SPEED = 9.0
+JOINTED_DT = 0.001
+JOINTED_SECONDS = 1.0
 
 
 def best_of(build: Callable[[], Callable[[], None]], repeats: int) -> float:
@@ -68,9 +77,10 @@ def tyres_only(steps: int) -> Callable[[], None]:
     return lambda: plant.step(steps)
 
 
-def road_rig(model: str, **options) -> Simulation:
-    """The one run loop's simulation of a road scenario (its ``rig`` holds the loads)."""
-    return Simulation(road_scenario(model, **options))
+def road_rig(model: str, seconds: float, **options) -> Simulation:
+    """The one run loop's simulation of a road scenario of ``seconds`` (its ``rig`` holds the
+    loads)."""
+    return Simulation(road_scenario(model, duration=seconds, **options))
 
 
 def run(simulation: Simulation, duration: float) -> None:
@@ -78,12 +88,12 @@ def run(simulation: Simulation, duration: float) -> None:
 
 
 def straight_rig(seconds: float) -> Callable[[], None]:
-    rig = road_rig("benchmark", power=200.0, dt=DT, speed=SPEED)
+    rig = road_rig("benchmark", seconds, power=200.0, dt=DT, speed=SPEED)
     return lambda: run(rig, duration=seconds)
 
 
-def bends_rig():
-    rig = road_rig("benchmark", power=200.0, course=bends_course(straight=10.0),
+def bends_rig(seconds: float) -> Simulation:
+    rig = road_rig("benchmark", seconds, power=200.0, course=bends_course(straight=10.0),
                    dt=COURSE_DT, speed=SPEED)
     # 9 m/s in a 30 m bend is 0.28 g: design the nodes around it before the clock starts.
     rig.rig.follower.precompute(speed_range=(7.0, 11.0), max_lateral_acceleration=0.3)
@@ -91,14 +101,40 @@ def bends_rig():
 
 
 def course_rig(seconds: float) -> Callable[[], None]:
-    rig = bends_rig()
+    rig = bends_rig(seconds)
     return lambda: run(rig, duration=seconds)
+
+
+def jointed_rider(steps: int) -> Callable[[], None]:
+    """road59's jointed rider pedalling 200 W at ``JOINTED_DT`` from 5 m/s."""
+    plant = build_plant("road59", dt=JOINTED_DT, rider_joints=True)
+    plant.reset(speed=5.0, roll_rate=0.1)
+    plant.add_load(JointedPedalling(plant.model, 200.0))
+
+    def go() -> None:
+        plant.step(steps)
+        if plant.status != "running":
+            raise SystemExit(f"the jointed rider stopped ({plant.status_reason})")
+    return go
+
+
+def bare_jointed(steps: int) -> Callable[[], Callable[[], None]]:
+    def build() -> Callable[[], None]:
+        plant = build_plant("road59", dt=JOINTED_DT, rider_joints=True)
+        plant.reset(speed=5.0, roll_rate=0.1)
+        world = plant.world
+
+        def go() -> None:
+            for _ in range(steps):
+                world.step()
+        return go
+    return build
 
 
 def load_breakdown(seconds: float) -> Counter:
     """Mean microseconds a bends step spends in each load's ``apply`` and in the plant's
     own step (``plant.step`` less the loads)."""
-    rig = bends_rig()
+    rig = bends_rig(seconds)
     plant = rig.plant
     spent: Counter = Counter()
 
@@ -134,6 +170,9 @@ def main() -> None:
     tyres = best_of(lambda: tyres_only(steps), args.repeats) / steps * 1e6
     straight = best_of(lambda: straight_rig(args.seconds), args.repeats) / steps * 1e6
     course = best_of(lambda: course_rig(args.seconds), args.repeats) / course_steps * 1e6
+    jointed_steps = round(JOINTED_SECONDS / JOINTED_DT)
+    bare_rider = best_of(bare_jointed(jointed_steps), args.repeats) / jointed_steps * 1e6
+    rider = best_of(lambda: jointed_rider(jointed_steps), args.repeats) / jointed_steps * 1e6
 
     def line(name: str, us: float, base: float, dt: float) -> str:
         return (f"{name:34s} {us:8.1f} us/step  {us / base:5.1f}x bare  "
@@ -143,6 +182,8 @@ def main() -> None:
     print(line("tyre plant, tyre load only", tyres, bare, DT))
     print(line("road rig, flat road", straight, bare, DT))
     print(line("road rig, bends course", course, bare_course, COURSE_DT))
+    print(line("bare World.step, jointed rider", bare_rider, bare_rider, JOINTED_DT))
+    print(line("jointed rider pedalling, rolling", rider, bare_rider, JOINTED_DT))
     if args.loads:
         print("a bends step, by load (us):")
         for name, us in load_breakdown(args.seconds).most_common():

@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from ..model.files import Model, load_model
+from .body_forces import add_body_force
 from .constraints import BAUMGARTE_RATE, WHEELS, Constraint, RollingContacts, Transmission
 from .dynamics import PlantDynamics
 from .flex import gear_ratio_of
@@ -71,6 +72,17 @@ LOAD_PHASES = ("forces", "contact", "meters")
 """The order loads run in before each step: applied forces (drive, brakes, controllers,
 pushes, drag), then the contact loads that read them (the tyres: their slip reads the step's
 ``wheel_spin_torque``), then meters that read what the others set."""
+
+
+def _three_floats(vector: ArrayLike) -> tuple[float, float, float]:
+    """A 3-vector (list, tuple or array of any shape with three entries) as floats."""
+    if isinstance(vector, (list, tuple)) and len(vector) == 3:
+        x, y, z = vector
+        if isinstance(x, (int, float)) and isinstance(y, (int, float)) and isinstance(
+                z, (int, float)):
+            return float(x), float(y), float(z)
+    x, y, z = np.asarray(vector, dtype=float).reshape(3).tolist()
+    return x, y, z
 
 
 class Load(Protocol):
@@ -160,9 +172,8 @@ class BicyclePlant(PlantReadouts):
         self._tau = self.dynamics.tau
         self._joint_power = 0.0  # of this step's joint torques, at the step's start
         self._crank_angle = 0.0
-        self._world_frame = dart.dynamics.Frame.World()
         self._version = 0
-        self._pose_cache: dict[str, NDArray[np.float64]] = {}
+        self._pose_cache: dict[Any, Any] = {}
         self._pose_version = -1
         self._contacts_cache: tuple[int, list[Any]] = (-1, [])
         self.reset(speed=0.0)
@@ -312,17 +323,19 @@ class BicyclePlant(PlantReadouts):
         """Apply a force (N, world axes) at a world point of a body, for the coming step.
 
         Its generalised force is J^T f, with J the linear Jacobian of the body point (held
-        over the step)."""
-        force = np.asarray(force_world, dtype=float).reshape(3)
-        point = np.asarray(point_world, dtype=float).reshape(3)
-        if not math.isfinite(float(force @ force) + float(point @ point)):
+        over the step): J = J_v - [r]x J_w from the body node's world Jacobian (J_w, J_v at
+        its origin o, read once a step however many forces act on the node) and r = p - o,
+        so that J^T f = J_w^T (r x f) + J_v^T f."""
+        fx, fy, fz = _three_floats(force_world)
+        px, py, pz = _three_floats(point_world)
+        if not math.isfinite(fx * fx + fy * fy + fz * fz + px * px + py * py + pz * pz):
             raise ModelError("force and point must be finite", field="force",
-                             value=force.tolist())
-        node = self._node_of(body_name)
-        pose = self._pose(self.built.body_node[body_name])
-        offset = pose[:3, :3].T @ (point - pose[:3, 3])
-        jacobian = self.skeleton.getLinearJacobian(node, offset, self._world_frame)
-        self._tau += force @ jacobian
+                             value=[fx, fy, fz])
+        self._node_of(body_name)  # ModelError naming an unknown body
+        node_name = self.built.body_node[body_name]
+        ox, oy, oz = self._origin(node_name)
+        add_body_force(self._tau, self._world_jacobian(node_name), px - ox, py - oy, pz - oz,
+                       fx, fy, fz)
 
     def apply_joint_torque(self, joint: str, torque: float) -> None:
         """Apply a torque (N m) at a joint ("steer", "rear_hub", "front_hub", "crank", or a

@@ -47,7 +47,7 @@ class PlantReadouts:
     dynamics: "PlantDynamics"
     _version: int
     _pose_version: int
-    _pose_cache: dict[str, NDArray[np.float64]]
+    _pose_cache: dict[Any, Any]
     _contacts_cache: tuple[int, list[WheelContact]]
     _crank_angle: float
 
@@ -58,17 +58,45 @@ class PlantReadouts:
                              field="body", value=body_name)
         return self.built.nodes[node_name].node
 
-    def _pose(self, node_name: str) -> NDArray[np.float64]:
-        """4 x 4 world pose of a body node at the current step, cached until the state
-        changes (the state changes only through ``reset`` and ``step``)."""
+    def _step_cache(self) -> dict[Any, Any]:
+        """Readouts of the current state (poses, Jacobians, the contact point, the speed),
+        emptied when the state changes (``_version``: ``reset``, ``set_state``,
+        ``set_configuration`` and ``step`` move it)."""
         if self._pose_version != self._version:
             self._pose_cache.clear()
             self._pose_version = self._version
-        pose = self._pose_cache.get(node_name)
+        return self._pose_cache
+
+    def _pose(self, node_name: str) -> NDArray[np.float64]:
+        """4 x 4 world pose of a body node at the current step, cached until the state
+        changes (the state changes only through ``reset`` and ``step``)."""
+        cache = self._step_cache()
+        pose = cache.get(node_name)
         if pose is None:
             pose = self.built.nodes[node_name].node.getTransform().matrix()
-            self._pose_cache[node_name] = pose
+            cache[node_name] = pose
         return pose
+
+    def _origin(self, node_name: str) -> tuple[float, float, float]:
+        """World position of a body node's origin (floats), cached until the state changes."""
+        cache = self._step_cache()
+        key = ("origin", node_name)
+        origin = cache.get(key)
+        if origin is None:
+            x, y, z = self._pose(node_name)[:3, 3].tolist()
+            origin = cache[key] = (x, y, z)
+        return origin
+
+    def _world_jacobian(self, node_name: str) -> NDArray[np.float64]:
+        """DART's 6 x n world Jacobian of a body node's origin (rows: angular, then linear
+        velocity), cached until the state changes."""
+        cache = self._step_cache()
+        key = ("jacobian", node_name)
+        jacobian = cache.get(key)
+        if jacobian is None:
+            jacobian = self.skeleton.getWorldJacobian(self.built.nodes[node_name].node)
+            cache[key] = jacobian
+        return jacobian
 
     def _wheel_geometry(self, wheel: str, cached: bool = False) -> tuple[Any, ...]:
         """``RollingContacts.wheel_geometry``; ``cached`` uses this step's pose (not inside
@@ -175,13 +203,24 @@ class PlantReadouts:
     @property
     def speed(self) -> float:
         """Forward speed (m/s): the rear hub's velocity along the horizontal heading."""
-        rotation = self.rear_frame_node.getTransform().matrix()
-        return float(self.skeleton.getVelocities()[3:6] @ heading_vector(rotation))
+        cache = self._step_cache()
+        speed = cache.get("speed")
+        if speed is None:
+            speed = float(self.skeleton.getVelocities()[3:6]
+                          @ heading_vector(self._pose("rear_frame")))
+            cache["speed"] = speed
+        return speed
 
     @property
     def position(self) -> NDArray[np.float64]:
-        """The rear wheel's contact point (x, y, z) in world axes (m)."""
-        return self._wheel_geometry("rear", cached=True)[4]
+        """The rear wheel's contact point (x, y, z) in world axes (m; a copy of the value
+        cached for the current state)."""
+        cache = self._step_cache()
+        point = cache.get("position")
+        if point is None:
+            point = self._wheel_geometry("rear", cached=True)[4]
+            cache["position"] = point
+        return point.copy()
 
     @property
     def rear_wheel_rate(self) -> float:
