@@ -7,61 +7,74 @@ For the benchmark bicycle and for road59 with its rider (every body of bicycle a
 the rider fused into the rear frame; and again with the jointed rider,
 ``build_plant(model, rider_joints=True)``: legs and arms on their own joints, feet on the
 pedals and hands on the bar by constraint rows), rolling without slip at 5 m/s with
-dt = 1 ms. Each figure is the minimum over the repeats (the least disturbed run). Target (issue 3): the full
-bicycle and rider at 1 ms steps 20x faster than real time, 50 us a step or less.
+dt = 1 ms. The plant and the bare step are timed in alternation, ``--steps`` of each per
+repeat (the plant restarted, untimed, before each), and each figure is the minimum over the
+repeats (the least disturbed run). Targets: issue 3, the full bicycle and rider at 1 ms steps
+20x faster than real time, 50 us a step or less; issue 12, the rolling plant's step within 5x
+a bare ``World.step`` of the same skeleton, the jointed rider's within 10x.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from typing import Callable
 
 from workbench.plant import build_plant
 
 
-def time_per_step(step, steps: int, repeats: int, prepare=None) -> float:
-    """Minimum over ``repeats`` of the mean wall time (us) of ``steps`` calls (``prepare()``,
-    untimed, before each repeat)."""
-    best = float("inf")
+def interleaved(plant_steps: Callable[[int], None], bare_steps: Callable[[int], None],
+                steps: int, repeats: int, prepare: Callable[[], None]
+                ) -> tuple[float, float]:
+    """(plant, bare) us per step: each repeat times ``steps`` plant steps (``prepare()``,
+    untimed, before them) and then ``steps`` bare steps, so that a busy moment of the shared
+    machine hits both alike; each figure is its minimum over the repeats."""
+    best_plant = best_bare = float("inf")
     for _ in range(repeats):
-        if prepare is not None:
-            prepare()
+        prepare()
         start = time.perf_counter()
-        step(steps)
-        best = min(best, (time.perf_counter() - start) / steps * 1e6)
-    return best
+        plant_steps(steps)
+        best_plant = min(best_plant, (time.perf_counter() - start) / steps * 1e6)
+        start = time.perf_counter()
+        bare_steps(steps)
+        best_bare = min(best_bare, (time.perf_counter() - start) / steps * 1e6)
+    return best_plant, best_bare
 
 
 def measure(model: str, steps: int, repeats: int, rider_joints: bool = False
             ) -> tuple[float, float, int, int]:
     """(plant us/step, bare World.step us/step, body nodes, dofs) for one model."""
     plant = build_plant(model, stepper="fast", dt=0.001, rider_joints=rider_joints)
-    plant.reset(speed=5.0, roll_rate=0.1)
+    bare = build_plant(model, stepper="fast", dt=0.001, rider_joints=rider_joints)
+    bare.reset(speed=5.0, roll_rate=0.1)
+    world = bare.world
 
     def restart() -> None:
         # The jointed rider with passive arms on the bar is not self-stable: it falls after
         # about 1.7 s from this start, so each repeat starts afresh (and --steps stays <= 1500).
         plant.reset(speed=5.0, roll_rate=0.1)
+        if plant.status != "running":
+            raise SystemExit(f"{model}: the plant stopped ({plant.status_reason})")
 
-    plant_us = time_per_step(plant.step, steps, repeats, restart if rider_joints else None)
-    if plant.status != "running":
-        raise SystemExit(f"{model}: the plant stopped ({plant.status_reason}); use fewer --steps")
-    bare = build_plant(model, stepper="fast", dt=0.001, rider_joints=rider_joints)
-    bare.reset(speed=5.0, roll_rate=0.1)
-    world = bare.world
+    def plant_steps(count: int) -> None:
+        plant.step(count)
+        if plant.status != "running":
+            raise SystemExit(f"{model}: the plant stopped ({plant.status_reason}); use fewer "
+                             "--steps")
 
     def bare_steps(count: int) -> None:
         for _ in range(count):
             world.step()
 
-    bare_us = time_per_step(bare_steps, steps, repeats)
+    plant_steps(10)  # the compiled kernels' first call (numba's cache load) is not timed
+    plant_us, bare_us = interleaved(plant_steps, bare_steps, steps, repeats, restart)
     return plant_us, bare_us, plant.skeleton.getNumBodyNodes(), plant.n
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000)
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=15)
     args = parser.parse_args()
     print(f"{'model':<14} {'nodes':>5} {'dofs':>4} {'plant us':>9} {'World.step us':>14} "
           f"{'ratio':>6} {'x real time':>11}")

@@ -8,7 +8,7 @@ A constraint contributes ``n_rows`` rows A to the plant's constraint system, at 
   state, b the bias (-A' q' and the Baumgarte terms -2 a g' - a^2 g, a = ``BAUMGARTE_RATE``);
   used by the accurate stepper, the contact-force solve and (without bias) by the initial
   velocities;
-- ``velocity_rows(rows, target)``: velocity level, A q'+ = v_target, written into the fast
+- ``velocity_rows(qd, rows, target)``: velocity level, A q'+ = v_target, written into the fast
   stepper's preallocated arrays; returns the largest position error (m or rad) before the
   step, the fast stepper's drift measure.
 
@@ -34,10 +34,14 @@ from numpy.typing import NDArray
 
 from .contact import contact_point, cross, penetration_depth
 from .road_surface import FlatRoad, RoadSurface, road_normal
+from .rolling_kernel import flat_rolling_rows
 
 BAUMGARTE_RATE = 20.0
 """Baumgarte stabilisation rate a (1/s): constraint errors decay like exp(-a t)."""
 WHEELS = ("rear", "front")
+CENTRED_COM = 1e-12
+"""Offset (m) of a wheel's mass centre from its centre below which it counts as centred
+(the models' wheels: 0 or ~1e-16 m, rounding of their geometry)."""
 
 
 class Constraint(Protocol):
@@ -68,10 +72,16 @@ class RollingContacts:
         self.wheel_radius = wheel_radius
         self.road = road
         self.world = dart.dynamics.Frame.World()
-        self.nodes = [(k, wheel_nodes[wheel], wheel_radius[wheel], np.zeros(3))
-                      for k, wheel in enumerate(WHEELS)]
-        """Per wheel: row block, node, radius and the contact offset buffer of the hot
-        path (``velocity_rows``)."""
+        self.nodes = [(3 * k, wheel_nodes[wheel], wheel_radius[wheel], np.array(
+            [wheel_nodes[wheel].getDependentGenCoordIndex(i)
+             for i in range(wheel_nodes[wheel].getNumDependentGenCoords())], dtype=np.int64))
+            for k, wheel in enumerate(WHEELS)]
+        """Per wheel: first row, node, radius and the skeleton dofs the wheel depends on (the
+        columns of its node Jacobian), for ``velocity_rows``."""
+        self.centred = all(float(np.linalg.norm(node.getLocalCOM())) < CENTRED_COM
+                           for node in wheel_nodes.values())
+        """The wheels' mass centres are their centres (to rounding): ``velocity_rows`` reads
+        each centre as the node's centre of mass (a cheaper DART call than its pose)."""
 
     def wheel_geometry(self, wheel: str, pose: NDArray[np.float64] | None = None
                        ) -> tuple[Any, ...]:
@@ -161,24 +171,16 @@ class RollingContacts:
         step."""
         world = self.world
         road = self.road
-        jacobian = self.skeleton.getLinearJacobian
         if not isinstance(road, FlatRoad):
             return self._curved_velocity_rows(rows, target)
         elevation = road.elevation
         drift = 0.0
-        for k, node, radius, offset in self.nodes:
-            # Contact offset -r R^T u, u = unit(e_z - a_z a), written out with floats: the hot
-            # loop's one contact geometry (numpy costs ~1 us per small op).
-            (r00, r01, r02, cx), (r10, r11, r12, cy), (r20, r21, r22, cz), _ = \
-                node.getTransform().matrix().tolist()
-            wx, wy, wz = -r21 * r01, -r21 * r11, 1.0 - r21 * r21
-            scale = -radius / math.sqrt(wx * wx + wy * wy + wz * wz)
-            offset[0] = (r00 * wx + r10 * wy + r20 * wz) * scale
-            offset[1] = (r01 * wx + r11 * wy + r21 * wz) * scale
-            offset[2] = (r02 * wx + r12 * wy + r22 * wz) * scale
-            height = cz + wz * scale - elevation
-            target[3 * k + 2] = -BAUMGARTE_RATE * height
-            rows[3 * k:3 * k + 3] = jacobian(node, offset, world)
+        centred = self.centred
+        for first, node, radius, dofs in self.nodes:
+            centre_height = (node.getCOM()[2] if centred
+                             else node.getTransform().translation()[2])
+            height = flat_rolling_rows(node.getJacobian(world), dofs, float(centre_height),
+                                       radius, elevation, BAUMGARTE_RATE, first, rows, target)
             if height > drift:
                 drift = height
             elif -height > drift:
@@ -189,14 +191,14 @@ class RollingContacts:
                               ) -> float:
         """``velocity_rows`` on a curved road (the contact point from ``contact_point``)."""
         drift = 0.0
-        for k, node, radius, _ in self.nodes:
+        for first, node, radius, _ in self.nodes:
             pose = node.getTransform().matrix()
             rotation, centre = pose[:3, :3], pose[:3, 3]
             point, normal, _, _ = contact_point(centre, rotation[:, 1], radius, self.road)
             offset = rotation.T @ (point - centre)
             height = -penetration_depth(point, normal, self.road)
-            target[3 * k:3 * k + 3] = (-BAUMGARTE_RATE * height) * normal
-            rows[3 * k:3 * k + 3] = self.skeleton.getLinearJacobian(node, offset, self.world)
+            target[first:first + 3] = (-BAUMGARTE_RATE * height) * normal
+            rows[first:first + 3] = self.skeleton.getLinearJacobian(node, offset, self.world)
             drift = max(drift, abs(height))
         return drift
 

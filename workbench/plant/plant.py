@@ -174,6 +174,8 @@ class BicyclePlant(PlantReadouts):
         self._crank_angle = 0.0
         self._version = 0
         self._pose_cache: dict[Any, Any] = {}
+        self._node_dofs: dict[str, NDArray[np.int64]] = {}
+        self._world = dart.dynamics.Frame.World()
         self._pose_version = -1
         self._contacts_cache: tuple[int, list[Any]] = (-1, [])
         self.reset(speed=0.0)
@@ -334,8 +336,8 @@ class BicyclePlant(PlantReadouts):
         self._node_of(body_name)  # ModelError naming an unknown body
         node_name = self.built.body_node[body_name]
         ox, oy, oz = self._origin(node_name)
-        add_body_force(self._tau, self._world_jacobian(node_name), px - ox, py - oy, pz - oz,
-                       fx, fy, fz)
+        jacobian, dofs = self._world_jacobian(node_name)
+        add_body_force(self._tau, jacobian, dofs, px - ox, py - oy, pz - oz, fx, fy, fz)
 
     def apply_joint_torque(self, joint: str, torque: float) -> None:
         """Apply a torque (N m) at a joint ("steer", "rear_hub", "front_hub", "crank", or a
@@ -401,8 +403,7 @@ class BicyclePlant(PlantReadouts):
         self.status_reason = reason
 
     def _check_status(self) -> None:
-        qd = self.skeleton.getVelocities()
-        if not math.isfinite(float(qd @ qd)):
+        if not math.isfinite(sum(self.skeleton.getVelocities().tolist())):
             self._diverge(f"the state became NaN or infinite at t = {self.time:.4f} s")
             return
         sin_roll = self._sin_roll()

@@ -48,6 +48,8 @@ class PlantReadouts:
     _version: int
     _pose_version: int
     _pose_cache: dict[Any, Any]
+    _node_dofs: dict[str, NDArray[np.int64]]
+    _world: Any
     _contacts_cache: tuple[int, list[WheelContact]]
     _crank_angle: float
 
@@ -87,16 +89,22 @@ class PlantReadouts:
             origin = cache[key] = (x, y, z)
         return origin
 
-    def _world_jacobian(self, node_name: str) -> NDArray[np.float64]:
-        """DART's 6 x n world Jacobian of a body node's origin (rows: angular, then linear
-        velocity), cached until the state changes."""
+    def _world_jacobian(self, node_name: str) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """DART's 6 x k world Jacobian of a body node's origin over the k dofs it depends on
+        (rows: angular, then linear velocity) and those dofs' skeleton indices, cached until
+        the state changes."""
         cache = self._step_cache()
         key = ("jacobian", node_name)
-        jacobian = cache.get(key)
-        if jacobian is None:
-            jacobian = self.skeleton.getWorldJacobian(self.built.nodes[node_name].node)
-            cache[key] = jacobian
-        return jacobian
+        entry = cache.get(key)
+        if entry is None:
+            node = self.built.nodes[node_name].node
+            dofs = self._node_dofs.get(node_name)
+            if dofs is None:
+                dofs = self._node_dofs[node_name] = np.array(
+                    [node.getDependentGenCoordIndex(i)
+                     for i in range(node.getNumDependentGenCoords())], dtype=np.int64)
+            entry = cache[key] = (node.getJacobian(self._world), dofs)
+        return entry
 
     def _wheel_geometry(self, wheel: str, cached: bool = False) -> tuple[Any, ...]:
         """``RollingContacts.wheel_geometry``; ``cached`` uses this step's pose (not inside

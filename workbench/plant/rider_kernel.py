@@ -4,8 +4,8 @@
 (``rider_loops`` module docstring: feet on the pedals, knees in the legs' planes, the ankle
 profile, hands on the bar, elbows in the arms' planes, the held lean) with one DART call per
 point and numpy per row, about 1 ms a step. Here DART is read once per body node (its world
-transform and its 6 x n world Jacobian at the node origin, rows angular then linear, as DART
-orders them) and the rows are assembled from those:
+transform and its 6 x k world Jacobian at the node origin over the k dofs it depends on, rows
+angular then linear, as DART orders them) and the rows are assembled from those:
 
 - a material point p = R o + x (o its offset in the node, R, x the node's pose) has the linear
   Jacobian J_p = J_v - [R o]x J_w (v_p = v + w x r);
@@ -61,6 +61,7 @@ def _spline(breaks: NDArray[np.float64], coefficients: NDArray[np.float64], t: f
 
 @njit(cache=True)
 def rider_velocity_rows(poses: NDArray[np.float64], jacobians: NDArray[np.float64],
+                        dofs: NDArray[np.int64], dof_counts: NDArray[np.int64],
                         point_node: NDArray[np.int64], point_offset: NDArray[np.float64],
                         coincident: NDArray[np.int64], plane: NDArray[np.int64],
                         plane_direction: NDArray[np.float64], ankle: NDArray[np.int64],
@@ -72,7 +73,8 @@ def rider_velocity_rows(poses: NDArray[np.float64], jacobians: NDArray[np.float6
     """Fill ``rows`` (m x n) and ``target`` (-rate g) with the rider's rows (module docstring)
     and return max |g|.
 
-    ``poses[k]`` (4 x 4) and ``jacobians[k]`` (6 x n) of body node k; point j on node
+    ``poses[k]`` (4 x 4) and ``jacobians[k]`` (6 x ``dof_counts[k]`` used) of body node k,
+    the Jacobian's columns those of the skeleton's dofs ``dofs[k]``; point j on node
     ``point_node[j]`` at ``point_offset[j]``, pair p the points (2 p, 2 p + 1); ``coincident``
     rows (first row, pair); ``plane`` rows (row, pair, node F, node of J_w) with e_F in
     ``plane_direction``; ``ankle`` rows (row, ankle dof) with ``ankle_phase`` (phase, P(phase));
@@ -91,11 +93,15 @@ def rider_velocity_rows(poses: NDArray[np.float64], jacobians: NDArray[np.float6
         points[j, 1] = r1 + pose[1, 3]
         points[j, 2] = r2 + pose[2, 3]
         jac = jacobians[k]
-        for c in range(n):
+        for axis in range(3):
+            for c in range(n):
+                point_jacobians[j, axis, c] = 0.0
+        for c in range(dof_counts[k]):
+            column = dofs[k, c]
             w0, w1, w2 = jac[0, c], jac[1, c], jac[2, c]
-            point_jacobians[j, 0, c] = jac[3, c] - (r1 * w2 - r2 * w1)
-            point_jacobians[j, 1, c] = jac[4, c] - (r2 * w0 - r0 * w2)
-            point_jacobians[j, 2, c] = jac[5, c] - (r0 * w1 - r1 * w0)
+            point_jacobians[j, 0, column] = jac[3, c] - (r1 * w2 - r2 * w1)
+            point_jacobians[j, 1, column] = jac[4, c] - (r2 * w0 - r0 * w2)
+            point_jacobians[j, 2, column] = jac[5, c] - (r0 * w1 - r1 * w0)
     for i in range(m):
         for c in range(n):
             rows[i, c] = 0.0
@@ -122,12 +128,13 @@ def rider_velocity_rows(poses: NDArray[np.float64], jacobians: NDArray[np.float6
         d1 = points[a, 1] - points[b, 1]
         d2 = points[a, 2] - points[b, 2]
         l0, l1, l2 = e1 * d2 - e2 * d1, e2 * d0 - e0 * d2, e0 * d1 - e1 * d0
-        jw = jacobians[spin]
         for c in range(n):
             rows[row, c] = (e0 * (point_jacobians[a, 0, c] - point_jacobians[b, 0, c])
                             + e1 * (point_jacobians[a, 1, c] - point_jacobians[b, 1, c])
-                            + e2 * (point_jacobians[a, 2, c] - point_jacobians[b, 2, c])
-                            + l0 * jw[0, c] + l1 * jw[1, c] + l2 * jw[2, c])
+                            + e2 * (point_jacobians[a, 2, c] - point_jacobians[b, 2, c]))
+        jw = jacobians[spin]
+        for c in range(dof_counts[spin]):
+            rows[row, dofs[spin, c]] += l0 * jw[0, c] + l1 * jw[1, c] + l2 * jw[2, c]
         error = e0 * d0 + e1 * d1 + e2 * d2
         target[row] = -rate * error
         worst = max(worst, abs(error))

@@ -229,10 +229,17 @@ class RiderConstraints:
             directions.append(tuple(arm["normal"]))
             k += ROWS_PER_ARM
         lean = [(k, self.lean_dof)] if self.hold_lean else []
-        self._fast_nodes = nodes
+        self._fast_nodes = [(k, node, node.getNumDependentGenCoords())
+                            for k, node in enumerate(nodes)]
+        most = max(count for _, _, count in self._fast_nodes)
+        dofs = np.zeros((len(nodes), most), dtype=np.int64)
+        for k, node, count in self._fast_nodes:
+            dofs[k, :count] = [node.getDependentGenCoordIndex(i) for i in range(count)]
         self._poses = np.zeros((len(nodes), 4, 4))
-        self._jacobians = np.zeros((len(nodes), 6, n))
-        self._tables = (np.array(point_node, dtype=np.int64),
+        self._jacobians = np.zeros((len(nodes), 6, most))
+        self._tables = (dofs, np.array([count for _, _, count in self._fast_nodes],
+                                       dtype=np.int64),
+                        np.array(point_node, dtype=np.int64),
                         np.array(point_offset, dtype=float).reshape(-1, 3),
                         np.array(coincident, dtype=np.int64).reshape(-1, 2),
                         np.array(plane, dtype=np.int64).reshape(-1, 4),
@@ -248,15 +255,14 @@ class RiderConstraints:
                       rate: float) -> float:
         """The rows A of ``rows`` (without bias) written into ``rows`` and the target
         velocities -rate g into ``target`` at the skeleton's state, in one compiled call
-        (``rider_kernel.rider_velocity_rows``: each body node's pose and world Jacobian read
-        once); returns max |g|."""
-        skel = self.skeleton
-        poses, jacobians = self._poses, self._jacobians
-        world_jacobian = skel.getWorldJacobian
-        for k, node in enumerate(self._fast_nodes):
+        (``rider_kernel.rider_velocity_rows``: each body node's pose and world Jacobian over
+        its dofs read once); returns max |g|."""
+        poses, jacobians, world = self._poses, self._jacobians, self.world
+        for k, node, count in self._fast_nodes:
             poses[k] = node.getTransform().matrix()
-            jacobians[k] = world_jacobian(node)
-        return rider_velocity_rows(poses, jacobians, *self._tables, skel.getPositions(),
+            jacobians[k, :, :count] = node.getJacobian(world)
+        return rider_velocity_rows(poses, jacobians, *self._tables,
+                                   self.skeleton.getPositions(),
                                    ANKLE_SPLINE.x, ANKLE_SPLINE.c, rate, self._points,
                                    self._point_jacobians, rows, target)
 
