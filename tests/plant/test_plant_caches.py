@@ -110,19 +110,26 @@ def test_compiled_solve_matches_numpy() -> None:
 
 def test_velocity_step_solves_the_kkt_system() -> None:
     """``solve_velocity_step`` returns (q'+, L) with M q'+ - A^T L = M q' + dt (tau - h) and
-    A q'+ = v_target (residuals under 1e-12 of the right-hand side)."""
+    A q'+ = v_target (residuals under 1e-12 of the right-hand side), and reports dependent
+    constraint rows (a singular Schur complement)."""
     rng = np.random.default_rng(3)
     n, m, dt = 10, 7, 1e-3
     root = rng.normal(size=(n, n))
     mass = root @ root.T + n * np.eye(n)
     rows = rng.normal(size=(m, n))
     target, force, bias, qd = (rng.normal(size=k) for k in (m, n, n, n))
-    work, solution = np.zeros((n + m, n + m)), np.zeros(n + m)
-    assert solve_velocity_step(mass, rows, target, force, bias, qd, dt, work, solution) == 0
+    solution = np.zeros(n + m)
+    buffers = np.zeros((n, n)), np.zeros((m, n)), np.zeros((m, m))
+    assert solve_velocity_step(mass, rows, target, force, bias, qd, dt, *buffers,
+                               solution) == 0
     velocity, impulse = solution[:n], solution[n:]
     top = mass @ qd + dt * (force - bias)
     assert np.max(np.abs(mass @ velocity - rows.T @ impulse - top)) < 1e-12 * np.max(np.abs(top))
     assert np.max(np.abs(rows @ velocity - target)) < 1e-12 * np.max(np.abs(target))
+    dependent = np.vstack([rows, rows[:1]])  # a repeated row: S singular
+    buffers = np.zeros((n, n)), np.zeros((m + 1, n)), np.zeros((m + 1, m + 1))
+    assert solve_velocity_step(mass, dependent, np.zeros(m + 1), force, bias, qd, dt,
+                               *buffers, np.zeros(n + m + 1)) != 0
 
 
 @pytest.mark.parametrize("hold_lean", [False, True])

@@ -1,22 +1,31 @@
-"""The fast stepper's linear solve, compiled with numba: assemble and solve
+"""The fast stepper's linear solve, compiled with numba: solve
 
     [ M  -A^T ] [ q'+ ]   [ M q' + dt (tau - h) ]
     [ A   0   ] [ L   ] = [ v_target            ]
 
-in one call (``steppers.FastStepper``). For the plant's small systems (17 unknowns rolling,
-46 with the jointed rider) the cost of LAPACK's ``dgesv`` through scipy is mostly the call
-(argument checks, a Fortran-order copy, OpenBLAS's dispatch), about 10-20 us a step against
-2-10 us here with the assembly (and the four numpy calls it replaces) included. The
-elimination is Gaussian with partial pivoting (row interchanges, as ``dgesv``'s LU: Golub
-and Van Loan, Matrix Computations, 4th ed., algorithm 3.4.1); it differs from LAPACK's
-blocked LU only in the order of the sums (rounding, ~1e-14 relative on these systems).
+in one call (``steppers.FastStepper``), M symmetric positive definite (DART's mass
+matrix), by the Schur complement of M (``solve_velocity_step``). For the plant's small
+systems (17 unknowns rolling, 54 with the jointed rider) the cost of LAPACK's ``dgesv``
+through scipy is mostly the call (argument checks, a Fortran-order copy, OpenBLAS's
+dispatch) and, for 54 unknowns, an LU of the whole indefinite system: about 13 and 80 us
+against a few and about 20 us here, with the right-hand side (four numpy calls before)
+included. The result differs from ``dgesv``'s by rounding (~1e-14 relative on these
+systems). ``lu_solve_in_place`` (Gaussian elimination with partial pivoting, Golub and Van
+Loan, Matrix Computations, 4th ed., algorithm 3.4.1) is the general small solve.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
+
+
+PIVOT_TOLERANCE = 1e-13
+"""A Cholesky pivot at or below this fraction of its diagonal entry counts as zero (a
+dependent constraint row leaves ~1e-16 of it)."""
 
 
 @njit(cache=True)
@@ -60,29 +69,102 @@ def lu_solve_in_place(a: NDArray[np.float64], b: NDArray[np.float64]) -> int:
 
 
 @njit(cache=True)
+def _cholesky_in_place(a: NDArray[np.float64], size: int) -> int:
+    """Lower Cholesky factor L (a = L L^T) of a's leading ``size`` x ``size`` block, written
+    over its lower triangle; returns 0, or k + 1 if the k-th pivot is not above
+    ``PIVOT_TOLERANCE`` of its diagonal entry (not positive definite to rounding)."""
+    for j in range(size):
+        total = a[j, j]
+        floor = PIVOT_TOLERANCE * abs(total)
+        for k in range(j):
+            total -= a[j, k] * a[j, k]
+        if not total > floor:
+            return j + 1
+        diagonal = math.sqrt(total)
+        a[j, j] = diagonal
+        for i in range(j + 1, size):
+            value = a[i, j]
+            for k in range(j):
+                value -= a[i, k] * a[j, k]
+            a[i, j] = value / diagonal
+    return 0
+
+
+@njit(cache=True)
+def _forward(lower: NDArray[np.float64], size: int, x: NDArray[np.float64]) -> None:
+    """x <- L^-1 x (L the lower triangle of ``lower``'s leading block)."""
+    for i in range(size):
+        value = x[i]
+        for k in range(i):
+            value -= lower[i, k] * x[k]
+        x[i] = value / lower[i, i]
+
+
+@njit(cache=True)
+def _backward(lower: NDArray[np.float64], size: int, x: NDArray[np.float64]) -> None:
+    """x <- L^-T x."""
+    for i in range(size - 1, -1, -1):
+        x[i] /= lower[i, i]
+        value = x[i]
+        for k in range(i):
+            x[k] -= lower[i, k] * value
+
+
+@njit(cache=True)
 def solve_velocity_step(mass: NDArray[np.float64], rows: NDArray[np.float64],
                         target: NDArray[np.float64], force: NDArray[np.float64],
                         bias: NDArray[np.float64], qd: NDArray[np.float64], dt: float,
-                        work: NDArray[np.float64], solution: NDArray[np.float64]) -> int:
-    """Assemble the system of the module docstring in ``work`` ((n + m) x (n + m)) and
-    ``solution`` (n + m) from M (``mass``), A (``rows``, m x n), v_target, tau (``force``),
-    h (``bias``, DART's Coriolis and gravity forces) and q', and solve it in place:
-    ``solution`` becomes (q'+, L). Returns ``lu_solve_in_place``'s info."""
+                        factor: NDArray[np.float64], reduced: NDArray[np.float64],
+                        schur: NDArray[np.float64], solution: NDArray[np.float64]) -> int:
+    """Solve the system of the module docstring for ``solution`` = (q'+, L) from M
+    (``mass``, n x n, symmetric positive definite), A (``rows``, m x n), v_target, tau
+    (``force``), h (``bias``, DART's Coriolis and gravity forces) and q', by its Schur
+    complement: with r = M q' + dt (tau - h), M = C C^T (Cholesky), Y = C^-1 A^T, z = C^-1 r,
+
+        (Y^T Y) L = v_target - Y^T z,    q'+ = C^-T (z + Y L)
+
+    (S = A M^-1 A^T = Y^T Y, Golub and Van Loan §4.2 and §12.1: about a third of the work
+    of an LU of the whole (n + m) system). ``factor`` (n x n), ``reduced`` (m x n, Y^T) and
+    ``schur`` (m x m) are work buffers. Returns 0, k + 1 if M's k-th Cholesky pivot is not
+    positive, or n + k + 1 if S's is (dependent constraint rows): ``solution`` is then not
+    a solution."""
     n = mass.shape[0]
     m = rows.shape[0]
+    z = solution[:n]
     for i in range(n):
         momentum = 0.0
         for j in range(n):
             value = mass[i, j]
-            work[i, j] = value
+            factor[i, j] = value
             momentum += value * qd[j]
-        solution[i] = momentum + dt * (force[i] - bias[i])
-        for j in range(m):
-            work[i, n + j] = -rows[j, i]
-    for i in range(m):
+        z[i] = momentum + dt * (force[i] - bias[i])
+    info = _cholesky_in_place(factor, n)
+    if info != 0:
+        return info
+    _forward(factor, n, z)
+    for c in range(m):
         for j in range(n):
-            work[n + i, j] = rows[i, j]
-        for j in range(m):
-            work[n + i, n + j] = 0.0
-        solution[n + i] = target[i]
-    return lu_solve_in_place(work, solution)
+            reduced[c, j] = rows[c, j]
+        _forward(factor, n, reduced[c])
+    impulse = solution[n:]
+    for c in range(m):
+        value = target[c]
+        for j in range(n):
+            value -= reduced[c, j] * z[j]
+        impulse[c] = value
+        for d in range(c + 1):
+            total = 0.0
+            for j in range(n):
+                total += reduced[c, j] * reduced[d, j]
+            schur[c, d] = total
+    info = _cholesky_in_place(schur, m)
+    if info != 0:
+        return n + info
+    _forward(schur, m, impulse)
+    _backward(schur, m, impulse)
+    for c in range(m):
+        value = impulse[c]
+        for j in range(n):
+            z[j] += reduced[c, j] * value
+    _backward(factor, n, z)
+    return 0

@@ -59,7 +59,9 @@ class FastStepper:
             self.blocks.append((constraint, self.rows[first:last], self.target[first:last]))
             first = last
         # Buffers of the hot path (no allocation there but DART's own arrays).
-        self.work = np.zeros((n + self.m, n + self.m))
+        self.factor = np.zeros((n, n))
+        self.reduced = np.zeros((self.m, n))
+        self.schur = np.zeros((self.m, self.m))
         self.solution = np.zeros(n + self.m)
         self.drift = 0.0
         """Largest constraint position error (m or rad) at the last step's start."""
@@ -95,12 +97,13 @@ class FastStepper:
                 drift = error
         self.drift = drift
         info = solve_velocity_step(skel.getMassMatrix(), self.rows, self.target, force,
-                                   skel.getCoriolisAndGravityForces(), qd, dt, self.work,
-                                   self.solution)
+                                   skel.getCoriolisAndGravityForces(), qd, dt, self.factor,
+                                   self.reduced, self.schur, self.solution)
         solution = self.solution
         if info != 0:
             self.impulse = None
-            raise np.linalg.LinAlgError(f"singular constraint system (pivot {info})")
+            raise np.linalg.LinAlgError(f"the mass matrix or the constraint rows' Schur "
+                                        f"complement is not positive definite (pivot {info})")
         if dynamics.contact_rows:
             self.impulse = solution[n:]
         skel.setVelocities(solution[:n])
