@@ -20,20 +20,28 @@ def plant_step_script():
     return module
 
 
-def test_time_per_step_is_microseconds_per_call_the_least_disturbed_repeat(plant_step_script):
-    """``time_per_step`` reports the mean wall time of one call in microseconds, the minimum
-    over the repeats: a step that sleeps 2 ms gives at least 2000 us, and a repeat slowed
-    by 20 ms more does not count."""
-    calls = []
+def test_interleaved_is_microseconds_per_call_the_least_disturbed_repeat(plant_step_script):
+    """``interleaved`` reports, for the plant's steps and the bare steps alike, the mean wall
+    time of one call in microseconds, the minimum over the repeats: a step that sleeps 2 ms
+    gives at least 2000 us (a bare one of 1 ms, 1000 us), and a repeat slowed by 20 ms more
+    does not count; ``prepare`` runs before each repeat."""
+    calls, bare_calls, prepared = [], [], []
 
     def step(count: int) -> None:
         for _ in range(count):
             time.sleep(0.002 + (0.02 if not calls else 0.0))
             calls.append(1)
 
-    measured = plant_step_script.time_per_step(step, 5, 3)
-    assert len(calls) == 15
+    def bare(count: int) -> None:
+        for _ in range(count):
+            time.sleep(0.001 + (0.02 if not bare_calls else 0.0))
+            bare_calls.append(1)
+
+    measured, measured_bare = plant_step_script.interleaved(step, bare, 5, 3,
+                                                            lambda: prepared.append(1))
+    assert len(calls) == 15 and len(bare_calls) == 15 and len(prepared) == 3
     assert 2000.0 <= measured < 2000.0 + 0.02e6 / 5
+    assert 1000.0 <= measured_bare < 1000.0 + 0.02e6 / 5
 
 
 @pytest.mark.parametrize("model, jointed, nodes, dofs", [
