@@ -153,3 +153,21 @@ def test_rider_velocity_rows_are_the_rows(hold_lean: bool) -> None:
     assert np.max(np.abs(target + BAUMGARTE_RATE * errors)) < 1e-14
     assert worst == pytest.approx(float(np.max(np.abs(errors))), rel=1e-12)
     assert worst > 0.0
+
+
+def test_mass_matrix_from_the_body_reads_is_darts() -> None:
+    """The jointed rider's fast step uses M = sum m J_c^T J_c + J_w^T I J_w from its body
+    reads (Featherstone §6.2): DART's mass matrix to 1e-12 of its largest entry, at a state
+    the reads were refreshed for after ``set_state`` (not the one before)."""
+    plant = build_plant("road59", rider_joints=True)
+    plant.reset(speed=5.0, roll=0.1, steer=0.1, roll_rate=0.3)
+    plant.step(50)
+    reads = plant.body_reads
+    assert plant.dynamics.reads is reads and reads.exact_mass
+    moved = plant.state()
+    plant.reset(speed=3.0)
+    reads.fresh()
+    plant.set_state(moved)
+    reads.fresh()
+    expected = plant.skeleton.getMassMatrix()
+    assert np.max(np.abs(reads.mass_matrix() - expected)) < 1e-12 * np.max(np.abs(expected))

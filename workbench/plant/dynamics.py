@@ -19,6 +19,7 @@ import dartpy as dart
 import numpy as np
 from numpy.typing import NDArray
 
+from .body_reads import BodyReads
 from .constraints import WHEELS, Constraint
 from .rotations import rotation_vector_rate
 
@@ -28,7 +29,8 @@ class PlantDynamics:
 
     def __init__(self, skeleton: dart.dynamics.Skeleton,
                  springs: Sequence[tuple[int, float, float]], ball_dofs: Sequence[int],
-                 constraints: Sequence[Constraint], contact_rows: int) -> None:
+                 constraints: Sequence[Constraint], contact_rows: int,
+                 reads: BodyReads | None = None) -> None:
         self.skeleton = skeleton
         self.n = skeleton.getNumDofs()
         self.tau = np.zeros(self.n)
@@ -40,6 +42,9 @@ class PlantDynamics:
         """Rows of the rolling contacts (the first constraint's 6, or 0)."""
         self.contact_force = {wheel: np.zeros(3) for wheel in WHEELS}
         """Ground force on each wheel (N, world axes) from the last solve."""
+        self.reads = reads if reads is not None and reads.exact_mass else None
+        """The body reads whose mass matrix the fast stepper uses (``body_reads``), or None:
+        DART's."""
 
     def spring_forces(self, q: NDArray[np.float64], qd: NDArray[np.float64]
                       ) -> NDArray[np.float64]:

@@ -36,6 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..core.errors import ModelError
 from ..model.files import Model, load_model
 from .body_forces import add_body_force
+from .body_reads import BodyReads
 from .constraints import BAUMGARTE_RATE, WHEELS, Constraint, RollingContacts, Transmission
 from .dynamics import PlantDynamics
 from .flex import gear_ratio_of
@@ -155,6 +156,12 @@ class BicyclePlant(PlantReadouts):
         if self.built.has_crank:
             self.transmission = Transmission(self.n, self.dof["rear_hub"], self.dof["crank"],
                                              lambda: self.gear_ratio)
+        self._version = 0
+        self.body_reads: BodyReads | None = None
+        """Every body node's pose and Jacobian read once a state, with the mass matrix from
+        them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""
+        if options.rider_joints:
+            self.body_reads = BodyReads(self.skeleton, lambda: self._version)
         self.rider: RiderConstraints | None = None
         if options.rider_joints:
             self.rider = RiderConstraints(self, hold_lean=options.hold_lean)
@@ -165,14 +172,13 @@ class BicyclePlant(PlantReadouts):
         self.dynamics = PlantDynamics(self.skeleton, self.springs, self.built.ball_dofs,
                                       self.constraints,
                                       RollingContacts.n_rows if self.contact == "rolling"
-                                      else 0)
+                                      else 0, self.body_reads)
         self.integrator: FastStepper | AccurateStepper = STEPPER_CLASSES[self.stepper](
             self.dynamics, self.dt)
         """The stepper object (``steppers.py``) named by ``stepper``."""
         self._tau = self.dynamics.tau
         self._joint_power = 0.0  # of this step's joint torques, at the step's start
         self._crank_angle = 0.0
-        self._version = 0
         self._pose_cache: dict[Any, Any] = {}
         self._node_dofs: dict[str, NDArray[np.int64]] = {}
         self._world = dart.dynamics.Frame.World()

@@ -186,17 +186,15 @@ class RiderConstraints:
         self._layout_velocity_rows(plant.n)
 
     def _layout_velocity_rows(self, n: int) -> None:
-        """The index tables and buffers of ``velocity_rows`` (``rider_kernel``): the body
-        nodes read, the points as pairs (a, b) on them, and which rows each pair makes, in
-        the order of ``rows``."""
-        nodes: list[Any] = []
-
-        def node_index(node: Any) -> int:
-            for k, known in enumerate(nodes):
-                if known is node:
-                    return k
-            nodes.append(node)
-            return len(nodes) - 1
+        """The index tables and buffers of ``velocity_rows`` (``rider_kernel``): the points as
+        pairs (a, b) on the body nodes of the plant's ``body_reads``, and which rows each
+        pair makes, in the order of ``rows``."""
+        reads = self.plant.body_reads
+        if reads is None:
+            raise ModelError("the jointed rider's plant reads its bodies (BicyclePlant)",
+                             field="body_reads", value=None)
+        self.reads = reads
+        node_index = reads.index
 
         point_node: list[int] = []
         point_offset: list[NDArray[np.float64]] = []
@@ -229,17 +227,7 @@ class RiderConstraints:
             directions.append(tuple(arm["normal"]))
             k += ROWS_PER_ARM
         lean = [(k, self.lean_dof)] if self.hold_lean else []
-        self._fast_nodes = [(k, node, node.getNumDependentGenCoords())
-                            for k, node in enumerate(nodes)]
-        most = max(count for _, _, count in self._fast_nodes)
-        dofs = np.zeros((len(nodes), most), dtype=np.int64)
-        for k, node, count in self._fast_nodes:
-            dofs[k, :count] = [node.getDependentGenCoordIndex(i) for i in range(count)]
-        self._poses = np.zeros((len(nodes), 4, 4))
-        self._jacobians = np.zeros((len(nodes), 6, most))
-        self._tables = (dofs, np.array([count for _, _, count in self._fast_nodes],
-                                       dtype=np.int64),
-                        np.array(point_node, dtype=np.int64),
+        self._tables = (np.array(point_node, dtype=np.int64),
                         np.array(point_offset, dtype=float).reshape(-1, 3),
                         np.array(coincident, dtype=np.int64).reshape(-1, 2),
                         np.array(plane, dtype=np.int64).reshape(-1, 4),
@@ -255,13 +243,12 @@ class RiderConstraints:
                       rate: float) -> float:
         """The rows A of ``rows`` (without bias) written into ``rows`` and the target
         velocities -rate g into ``target`` at the skeleton's state, in one compiled call
-        (``rider_kernel.rider_velocity_rows``: each body node's pose and world Jacobian over
-        its dofs read once); returns max |g|."""
-        poses, jacobians, world = self._poses, self._jacobians, self.world
-        for k, node, count in self._fast_nodes:
-            poses[k] = node.getTransform().matrix()
-            jacobians[k, :, :count] = node.getJacobian(world)
-        return rider_velocity_rows(poses, jacobians, *self._tables,
+        (``rider_kernel.rider_velocity_rows``, from the plant's ``body_reads``: each body
+        node's pose and world Jacobian over its dofs read once a state); returns max |g|."""
+        reads = self.reads
+        reads.fresh()
+        return rider_velocity_rows(reads.poses, reads.jacobians, reads.dofs, reads.counts,
+                                   *self._tables,
                                    self.skeleton.getPositions(),
                                    ANKLE_SPLINE.x, ANKLE_SPLINE.c, rate, self._points,
                                    self._point_jacobians, rows, target)

@@ -96,7 +96,13 @@ class FastStepper:
             if error > drift:
                 drift = error
         self.drift = drift
-        info = solve_velocity_step(skel.getMassMatrix(), self.rows, self.target, force,
+        reads = dynamics.reads
+        if reads is not None:
+            reads.fresh()
+            mass = reads.mass_matrix()
+        else:
+            mass = skel.getMassMatrix()
+        info = solve_velocity_step(mass, self.rows, self.target, force,
                                    skel.getCoriolisAndGravityForces(), qd, dt, self.factor,
                                    self.reduced, self.schur, self.solution)
         solution = self.solution
