@@ -199,7 +199,7 @@ class TyreContactLoad:
             plant.apply_body_force(contact.body, [f - c for f, c in zip(force, couple)],
                                    point)
             plant.apply_body_force(contact.body, couple, arm_point)
-            omega = plant.wheel_nodes[wheel].getAngularVelocity().tolist()
+            omega = contact.angular_velocity.tolist()
             rolling = _dot(force, _cross(omega, offset))
             slip = _dot(force, velocity) - fz * normal_velocity
             vertical = fz * normal_velocity

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 
 @njit(cache=True)
@@ -31,3 +31,14 @@ def add_body_force(tau: NDArray[np.float64], jacobian: NDArray[np.float64],
     for c in range(dofs.shape[0]):
         tau[dofs[c]] += (mx * jacobian[0, c] + my * jacobian[1, c] + mz * jacobian[2, c]
                    + fx * jacobian[3, c] + fy * jacobian[4, c] + fz * jacobian[5, c])
+
+
+def three_floats(vector: ArrayLike) -> tuple[float, float, float]:
+    """A 3-vector (list, tuple or array of any shape with three entries) as floats."""
+    if isinstance(vector, (list, tuple)) and len(vector) == 3:
+        x, y, z = vector
+        if isinstance(x, (int, float)) and isinstance(y, (int, float)) and isinstance(
+                z, (int, float)):
+            return float(x), float(y), float(z)
+    x, y, z = np.asarray(vector, dtype=float).reshape(3).tolist()
+    return x, y, z

@@ -22,6 +22,8 @@ from numpy.typing import NDArray
 from .road_surface import FlatRoad, RoadSurface, road_normal
 
 UP = np.array([0.0, 0.0, 1.0])
+CONTACT_ITERATIONS = 3
+"""Fixed-point iterations of the contact point on a curved road (``contact_point``)."""
 
 
 @dataclass(frozen=True)
@@ -31,7 +33,8 @@ class WheelContact:
     ``contact_velocity`` is the velocity of the wheel's material point at the contact (zero when
     rolling without slip); ``spin_rate`` the wheel's absolute angular velocity about its axis
     (rad/s, positive rolling forward); ``penetration`` the depth of the contact point below the
-    road along the normal (positive in the road); ``body`` the wheel body's name.
+    road along the normal (positive in the road); ``body`` the wheel body's name;
+    ``angular_velocity`` the wheel's (rad/s, world axes).
     """
 
     wheel: str
@@ -44,6 +47,7 @@ class WheelContact:
     camber: float
     penetration: float
     body: str
+    angular_velocity: NDArray[np.float64]
 
 
 def cross(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -62,7 +66,7 @@ def rim_direction(axis: NDArray[np.float64], normal: NDArray[np.float64]
 
 
 def contact_point(centre: NDArray[np.float64], axis: NDArray[np.float64], radius: float,
-                  road: RoadSurface, iterations: int = 3
+                  road: RoadSurface, iterations: int = CONTACT_ITERATIONS
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], float]:
     """Contact point p, road normal n there, rim direction u and |n - (n.a)a| (see module doc)."""
     if isinstance(road, FlatRoad):

@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from ..model.files import Model, load_model
-from .body_forces import add_body_force
+from .body_forces import add_body_force, three_floats
 from .body_reads import BodyReads
 from .constraints import BAUMGARTE_RATE, WHEELS, Constraint, RollingContacts, Transmission
 from .dynamics import PlantDynamics
@@ -48,6 +48,7 @@ from .rider_loops import RiderConstraints, RiderLoops
 from .road_surface import FlatRoad, RoadSurface
 from .rotations import (
     euler_rate_matrix,
+    rotation_vector_sin_roll,
     rotation_vector_rate,
     rotation_yaw_roll_pitch,
     yaw_roll_pitch,
@@ -73,17 +74,6 @@ LOAD_PHASES = ("forces", "contact", "meters")
 """The order loads run in before each step: applied forces (drive, brakes, controllers,
 pushes, drag), then the contact loads that read them (the tyres: their slip reads the step's
 ``wheel_spin_torque``), then meters that read what the others set."""
-
-
-def _three_floats(vector: ArrayLike) -> tuple[float, float, float]:
-    """A 3-vector (list, tuple or array of any shape with three entries) as floats."""
-    if isinstance(vector, (list, tuple)) and len(vector) == 3:
-        x, y, z = vector
-        if isinstance(x, (int, float)) and isinstance(y, (int, float)) and isinstance(
-                z, (int, float)):
-            return float(x), float(y), float(z)
-    x, y, z = np.asarray(vector, dtype=float).reshape(3).tolist()
-    return x, y, z
 
 
 class Load(Protocol):
@@ -334,8 +324,8 @@ class BicyclePlant(PlantReadouts):
         over the step): J = J_v - [r]x J_w from the body node's world Jacobian (J_w, J_v at
         its origin o, read once a step however many forces act on the node) and r = p - o,
         so that J^T f = J_w^T (r x f) + J_v^T f."""
-        fx, fy, fz = _three_floats(force_world)
-        px, py, pz = _three_floats(point_world)
+        fx, fy, fz = three_floats(force_world)
+        px, py, pz = three_floats(point_world)
         if not math.isfinite(fx * fx + fy * fy + fz * fz + px * px + py * py + pz * pz):
             raise ModelError("force and point must be finite", field="force",
                              value=[fx, fy, fz])
@@ -438,16 +428,9 @@ class BicyclePlant(PlantReadouts):
                 return
 
     def _sin_roll(self) -> float:
-        """sin(roll) = R[2, 1] of the rear frame's rotation R = exp([r]x), r = q[0:3] the
-        free joint's rotation vector (Rodrigues: R[2, 1] = k_x sin t + k_y k_z (1 - cos t),
-        k = r / t, t = |r|), from the positions alone (cheaper than DART's transform)."""
+        """sin(roll) from the positions alone (cheaper than DART's transform)."""
         x, y, z = self.skeleton.getPositions()[0:3].tolist()
-        angle_sq = x * x + y * y + z * z
-        if angle_sq < 1e-8:
-            # Series to O(t^4), exact to rounding below t = 1e-4.
-            return x * (1.0 - angle_sq / 6.0) + y * z * (0.5 - angle_sq / 24.0)
-        angle = math.sqrt(angle_sq)
-        return x * math.sin(angle) / angle + y * z * (1.0 - math.cos(angle)) / angle_sq
+        return rotation_vector_sin_roll(x, y, z)
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps of ``dt`` (fewer if the bicycle falls or the run diverges).

@@ -5,6 +5,7 @@ and contacts are cached per state version)."""
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import dartpy as dart
@@ -12,8 +13,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.errors import ModelError
-from .contact import WheelContact, cross, penetration_depth, wheel_frame
+from .contact import CONTACT_ITERATIONS, WheelContact
 from .initial_state import heading_vector
+from .road_surface import FlatRoad
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
 from .state import COORDINATES, PlantState
 
@@ -300,20 +302,56 @@ class PlantReadouts:
         once per step; the records are shared, do not modify them)."""
         if self._contacts_cache[0] == self._version:
             return list(self._contacts_cache[1])
-        contacts = []
-        for wheel in WHEELS:
-            node, rotation, centre, axis, point, normal, _, _ = self._wheel_geometry(
-                wheel, cached=True)
-            omega = node.getAngularVelocity()
-            velocity = node.getLinearVelocity() + cross(omega, point - centre)
-            forward, lateral, camber = wheel_frame(axis, normal)
-            contacts.append(WheelContact(
-                wheel=wheel, point=point, normal=normal, forward=forward, lateral=lateral,
-                contact_velocity=velocity, spin_rate=float(omega @ axis), camber=camber,
-                penetration=penetration_depth(point, normal, self.road),
-                body=f"{wheel}_wheel"))
+        contacts = [self._wheel_contact(wheel) for wheel in WHEELS]
         self._contacts_cache = (self._version, contacts)
         return list(contacts)
+
+    def _wheel_contact(self, wheel: str) -> WheelContact:
+        """One wheel's ``WheelContact`` (``contact.py``'s equations in Python floats: numpy
+        costs more per call on 3-vectors than the arithmetic): the rim point lowest along
+        the road normal (on a curved road the normal found at the point, iterated as in
+        ``contact.contact_point``), the material point's velocity v_c + w x (p - c), the
+        wheel frame f = unit(a x n), l = n x f, the camber asin(a . n)."""
+        node = self.wheel_nodes[wheel]
+        radius = self.wheel_radius[wheel]
+        road = self.road
+        (_, ax, _, cx), (_, ay, _, cy), (_, az, _, cz), _ = self._pose(f"{wheel}_wheel").tolist()
+
+        def rim_point(nx: float, ny: float, nz: float) -> tuple[float, float, float]:
+            dot = nx * ax + ny * ay + nz * az
+            wx, wy, wz = nx - dot * ax, ny - dot * ay, nz - dot * az
+            scale = radius / math.sqrt(wx * wx + wy * wy + wz * wz)
+            return cx - scale * wx, cy - scale * wy, cz - scale * wz
+
+        def normal_at(x: float, y: float) -> tuple[float, float, float]:
+            sx, sy = road.slope(x, y)
+            norm = math.sqrt(sx * sx + sy * sy + 1.0)
+            return -sx / norm, -sy / norm, 1.0 / norm
+
+        if isinstance(road, FlatRoad):
+            nx, ny, nz = 0.0, 0.0, 1.0
+        else:
+            nx, ny, nz = normal_at(cx, cy)
+            for _ in range(CONTACT_ITERATIONS):
+                px, py, _ = rim_point(nx, ny, nz)
+                nx, ny, nz = normal_at(px, py)
+        px, py, pz = rim_point(nx, ny, nz)
+        wx_, wy_, wz_ = node.getAngularVelocity().tolist()
+        vx, vy, vz = node.getLinearVelocity().tolist()
+        dx, dy, dz = px - cx, py - cy, pz - cz
+        fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
+        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+        fx, fy, fz = fx / norm, fy / norm, fz / norm
+        return WheelContact(
+            wheel=wheel, point=np.array([px, py, pz]), normal=np.array([nx, ny, nz]),
+            forward=np.array([fx, fy, fz]),
+            lateral=np.array([ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx]),
+            contact_velocity=np.array([vx + wy_ * dz - wz_ * dy, vy + wz_ * dx - wx_ * dz,
+                                       vz + wx_ * dy - wy_ * dx]),
+            spin_rate=wx_ * ax + wy_ * ay + wz_ * az,
+            camber=math.asin(max(-1.0, min(1.0, ax * nx + ay * ny + az * nz))),
+            penetration=(road.height(px, py) - pz) * nz, body=f"{wheel}_wheel",
+            angular_velocity=np.array([wx_, wy_, wz_]))
 
     def body_centre(self, body_name: str) -> NDArray[np.float64]:
         """Centre of mass (world axes) of a model body, or of a plant body node (a node's

@@ -63,3 +63,15 @@ def rotation_vector_rate(r: NDArray[np.float64], omega: NDArray[np.float64]
         return omega - half + cross(r, cross(r, omega)) / 12.0
     coefficient = 1.0 / t**2 - (1.0 + math.cos(t)) / (2.0 * t * math.sin(t))
     return omega - half + coefficient * cross(r, cross(r, omega))
+
+
+def rotation_vector_sin_roll(x: float, y: float, z: float) -> float:
+    """sin(roll) = R[2, 1] of R = exp([r]x), r = (x, y, z) a rotation vector (the plant's free
+    joint), by Rodrigues' formula: R[2, 1] = k_x sin t + k_y k_z (1 - cos t), k = r / t,
+    t = |r| (the roll of ``yaw_roll_pitch`` is asin R[2, 1])."""
+    angle_sq = x * x + y * y + z * z
+    if angle_sq < 1e-8:
+        # Series to O(t^4), exact to rounding below t = 1e-4.
+        return x * (1.0 - angle_sq / 6.0) + y * z * (0.5 - angle_sq / 24.0)
+    angle = math.sqrt(angle_sq)
+    return x * math.sin(angle) / angle + y * z * (1.0 - math.cos(angle)) / angle_sq
