@@ -1,7 +1,7 @@
 """Cost of a road ride on tyres against a bare DART ``World.step`` of the same skeleton, both
 measured in this run.
 
-    python benchmarks/road_ride_speed.py [--seconds S] [--repeats K] [--loads]
+    python benchmarks/road_ride_speed.py [--seconds S] [--repeats K] [--loads] [--clock wall|cpu]
 
 Steps the benchmark bicycle at 9 m/s four ways: a bare ``World.step`` of the tyre plant's
 skeleton (no loads, no constraint solve: the floor of this design), the tyre plant with only
@@ -13,7 +13,9 @@ starting 10 m before the first bend so that the run is in the bends (each rig ru
 rows) pedalling 200 W through its legs (``JointedPedalling``) at 1 ms, rolling without slip,
 against a bare ``World.step`` of its skeleton; it runs ``JOINTED_SECONDS`` (it is not
 balanced: it falls after about 1.7 s). Issue 12 asks 50x real time on the bends course and
-10x real time for the jointed rider at 1 ms. Building (LQR designs,
+10x real time for the jointed rider at 1 ms. ``--clock cpu`` times with this thread's CPU time
+(``time.thread_time``) instead of the wall clock: on a shared machine it leaves out the
+moments the process waits for a core. Building (LQR designs,
 course, the follower's designs for the speeds and leans of the ride) is not timed; each
 figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared machine).
 Prints microseconds per step, each as a ratio to the bare step, and how much faster than real
@@ -45,15 +47,20 @@ JOINTED_DT = 0.001
 JOINTED_SECONDS = 1.0
 
 
+CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
+clock: Callable[[], float] = time.perf_counter
+"""The clock of ``best_of`` and ``load_breakdown`` (``--clock``)."""
+
+
 def best_of(build: Callable[[], Callable[[], None]], repeats: int) -> float:
-    """Smallest wall time (s) of calling what ``build()`` returns, ``repeats`` times; building
-    is not timed."""
+    """Smallest time (s, ``clock``) of calling what ``build()`` returns, ``repeats`` times;
+    building is not timed."""
     times = []
     for _ in range(repeats):
         stepper = build()
-        start = time.perf_counter()
+        start = clock()
         stepper()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return min(times)
 
 
@@ -144,15 +151,15 @@ def load_breakdown(seconds: float) -> Counter:
             self.runs_last = getattr(load, "runs_last", False)
 
         def apply(self, plant) -> None:
-            start = time.perf_counter()
+            start = clock()
             self.load.apply(plant)
-            spent[self.name] += time.perf_counter() - start
+            spent[self.name] += clock() - start
 
     plant.loads = [Timed(load) for load in plant.loads]
     steps = round(seconds / COURSE_DT)
-    start = time.perf_counter()
+    start = clock()
     plant.step(steps)
-    total = time.perf_counter() - start
+    total = clock() - start
     spent["plant (step, contacts, status)"] = total - sum(spent.values())
     return Counter({name: value / steps * 1e6 for name, value in spent.items()})
 
@@ -162,7 +169,11 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=4.0, help="simulated s per run")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--loads", action="store_true", help="time each load of a bends step")
+    parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall",
+                        help="wall clock (default) or this thread's CPU time")
     args = parser.parse_args()
+    global clock
+    clock = CLOCKS[args.clock]
     steps = round(args.seconds / DT)
     course_steps = round(args.seconds / COURSE_DT)
     bare = best_of(bare_world(steps, DT), args.repeats) / steps * 1e6

@@ -108,12 +108,6 @@ class PlantReadouts:
             entry = cache[key] = (node.getJacobian(self._world), dofs)
         return entry
 
-    def _wheel_geometry(self, wheel: str, cached: bool = False) -> tuple[Any, ...]:
-        """``RollingContacts.wheel_geometry``; ``cached`` uses this step's pose (not inside
-        the integrator)."""
-        pose = self._pose(f"{wheel}_wheel") if cached else None
-        return self.rolling.wheel_geometry(wheel, pose)
-
     # ------------------------------------------------------------------ named state
     def state(self) -> PlantState:
         """A snapshot of the state with named generalised coordinates and rates
@@ -228,8 +222,7 @@ class PlantReadouts:
         cache = self._step_cache()
         point = cache.get("position")
         if point is None:
-            point = self._wheel_geometry("rear", cached=True)[4]
-            cache["position"] = point
+            point = cache["position"] = np.array(self._rim_contact("rear")[0])
         return point.copy()
 
     @property
@@ -306,13 +299,10 @@ class PlantReadouts:
         self._contacts_cache = (self._version, contacts)
         return list(contacts)
 
-    def _wheel_contact(self, wheel: str) -> WheelContact:
-        """One wheel's ``WheelContact`` (``contact.py``'s equations in Python floats: numpy
-        costs more per call on 3-vectors than the arithmetic): the rim point lowest along
-        the road normal (on a curved road the normal found at the point, iterated as in
-        ``contact.contact_point``), the material point's velocity v_c + w x (p - c), the
-        wheel frame f = unit(a x n), l = n x f, the camber asin(a . n)."""
-        node = self.wheel_nodes[wheel]
+    def _rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
+        """(contact point p, road normal n, axis a, centre c) of a wheel as floats: the rim
+        point lowest along the road normal (``contact.contact_point``'s equations; on a
+        curved road the normal found at the point by the same fixed-point iteration)."""
         radius = self.wheel_radius[wheel]
         road = self.road
         (_, ax, _, cx), (_, ay, _, cy), (_, az, _, cz), _ = self._pose(f"{wheel}_wheel").tolist()
@@ -335,7 +325,16 @@ class PlantReadouts:
             for _ in range(CONTACT_ITERATIONS):
                 px, py, _ = rim_point(nx, ny, nz)
                 nx, ny, nz = normal_at(px, py)
-        px, py, pz = rim_point(nx, ny, nz)
+        return rim_point(nx, ny, nz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz)
+
+    def _wheel_contact(self, wheel: str) -> WheelContact:
+        """One wheel's ``WheelContact`` (``contact.py``'s equations in Python floats: numpy
+        costs more per call on 3-vectors than the arithmetic): the point of ``_rim_contact``,
+        the material point's velocity v_c + w x (p - c), the wheel frame f = unit(a x n),
+        l = n x f, the camber asin(a . n)."""
+        node = self.wheel_nodes[wheel]
+        road = self.road
+        (px, py, pz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz) = self._rim_contact(wheel)
         wx_, wy_, wz_ = node.getAngularVelocity().tolist()
         vx, vy, vz = node.getLinearVelocity().tolist()
         dx, dy, dz = px - cx, py - cy, pz - cz
