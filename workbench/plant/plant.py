@@ -35,6 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from ..model.files import Model, load_model
+from .body_forces import add_body_force, three_floats
+from .body_reads import BodyReads
 from .constraints import BAUMGARTE_RATE, WHEELS, Constraint, RollingContacts, Transmission
 from .dynamics import PlantDynamics
 from .flex import gear_ratio_of
@@ -46,6 +48,7 @@ from .rider_loops import RiderConstraints, RiderLoops
 from .road_surface import FlatRoad, RoadSurface
 from .rotations import (
     euler_rate_matrix,
+    rotation_vector_sin_roll,
     rotation_vector_rate,
     rotation_yaw_roll_pitch,
     yaw_roll_pitch,
@@ -61,6 +64,7 @@ __all__ = ["BAUMGARTE_RATE", "CONTACTS", "DRIFT_LIMIT", "FALL_ROLL", "FLEX_DOFS"
 
 FALL_ROLL = math.radians(60.0)
 """|roll| past which the bicycle has fallen (the knife-edge model has no meaning beyond)."""
+SIN_FALL_ROLL = math.sin(FALL_ROLL)
 DRIFT_LIMIT = 0.01
 """Contact drift (m, or m/s of material contact-point velocity) past which a rolling run has
 diverged numerically."""
@@ -142,6 +146,12 @@ class BicyclePlant(PlantReadouts):
         if self.built.has_crank:
             self.transmission = Transmission(self.n, self.dof["rear_hub"], self.dof["crank"],
                                              lambda: self.gear_ratio)
+        self._version = 0
+        self.body_reads: BodyReads | None = None
+        """Every body node's pose and Jacobian read once a state, with the mass matrix from
+        them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""
+        if options.rider_joints:
+            self.body_reads = BodyReads(self.skeleton, lambda: self._version)
         self.rider: RiderConstraints | None = None
         if options.rider_joints:
             self.rider = RiderConstraints(self, hold_lean=options.hold_lean)
@@ -152,16 +162,16 @@ class BicyclePlant(PlantReadouts):
         self.dynamics = PlantDynamics(self.skeleton, self.springs, self.built.ball_dofs,
                                       self.constraints,
                                       RollingContacts.n_rows if self.contact == "rolling"
-                                      else 0)
+                                      else 0, self.body_reads)
         self.integrator: FastStepper | AccurateStepper = STEPPER_CLASSES[self.stepper](
             self.dynamics, self.dt)
         """The stepper object (``steppers.py``) named by ``stepper``."""
         self._tau = self.dynamics.tau
         self._joint_power = 0.0  # of this step's joint torques, at the step's start
         self._crank_angle = 0.0
-        self._world_frame = dart.dynamics.Frame.World()
-        self._version = 0
-        self._pose_cache: dict[str, NDArray[np.float64]] = {}
+        self._pose_cache: dict[Any, Any] = {}
+        self._node_dofs: dict[str, NDArray[np.int64]] = {}
+        self._world = dart.dynamics.Frame.World()
         self._pose_version = -1
         self._contacts_cache: tuple[int, list[Any]] = (-1, [])
         self.reset(speed=0.0)
@@ -311,17 +321,19 @@ class BicyclePlant(PlantReadouts):
         """Apply a force (N, world axes) at a world point of a body, for the coming step.
 
         Its generalised force is J^T f, with J the linear Jacobian of the body point (held
-        over the step)."""
-        force = np.asarray(force_world, dtype=float).reshape(3)
-        point = np.asarray(point_world, dtype=float).reshape(3)
-        if not math.isfinite(float(force @ force) + float(point @ point)):
+        over the step): J = J_v - [r]x J_w from the body node's world Jacobian (J_w, J_v at
+        its origin o, read once a step however many forces act on the node) and r = p - o,
+        so that J^T f = J_w^T (r x f) + J_v^T f."""
+        fx, fy, fz = three_floats(force_world)
+        px, py, pz = three_floats(point_world)
+        if not math.isfinite(fx * fx + fy * fy + fz * fz + px * px + py * py + pz * pz):
             raise ModelError("force and point must be finite", field="force",
-                             value=force.tolist())
-        node = self._node_of(body_name)
-        pose = self._pose(self.built.body_node[body_name])
-        offset = pose[:3, :3].T @ (point - pose[:3, 3])
-        jacobian = self.skeleton.getLinearJacobian(node, offset, self._world_frame)
-        self._tau += force @ jacobian
+                             value=[fx, fy, fz])
+        self._node_of(body_name)  # ModelError naming an unknown body
+        node_name = self.built.body_node[body_name]
+        ox, oy, oz = self._origin(node_name)
+        jacobian, dofs = self._world_jacobian(node_name)
+        add_body_force(self._tau, jacobian, dofs, px - ox, py - oy, pz - oz, fx, fy, fz)
 
     def apply_joint_torque(self, joint: str, torque: float) -> None:
         """Apply a torque (N m) at a joint ("steer", "rear_hub", "front_hub", "crank", or a
@@ -387,12 +399,11 @@ class BicyclePlant(PlantReadouts):
         self.status_reason = reason
 
     def _check_status(self) -> None:
-        qd = self.skeleton.getVelocities()
-        if not math.isfinite(float(qd @ qd)):
+        if not math.isfinite(sum(self.skeleton.getVelocities().tolist())):
             self._diverge(f"the state became NaN or infinite at t = {self.time:.4f} s")
             return
-        roll = math.asin(max(-1.0, min(1.0, float(self._pose("rear_frame")[2, 1]))))
-        if abs(roll) > FALL_ROLL:
+        sin_roll = self._sin_roll()
+        if abs(sin_roll) > SIN_FALL_ROLL:
             self.status = "fallen"
             self.status_reason = (f"|roll| passed {math.degrees(FALL_ROLL):.0f} deg at "
                                   f"t = {self.time:.3f} s")
@@ -415,6 +426,11 @@ class BicyclePlant(PlantReadouts):
                 self._diverge(f"{contact.wheel} wheel sank {contact.penetration:.3f} m into "
                               f"the road at t = {self.time:.3f} s")
                 return
+
+    def _sin_roll(self) -> float:
+        """sin(roll) from the positions alone (cheaper than DART's transform)."""
+        x, y, z = self.skeleton.getPositions()[0:3].tolist()
+        return rotation_vector_sin_roll(x, y, z)
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps of ``dt`` (fewer if the bicycle falls or the run diverges).

@@ -5,6 +5,7 @@ and contacts are cached per state version)."""
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import dartpy as dart
@@ -12,8 +13,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.errors import ModelError
-from .contact import WheelContact, cross, penetration_depth, wheel_frame
+from .contact import CONTACT_ITERATIONS, WheelContact
 from .initial_state import heading_vector
+from .road_surface import FlatRoad
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
 from .state import COORDINATES, PlantState
 
@@ -47,7 +49,9 @@ class PlantReadouts:
     dynamics: "PlantDynamics"
     _version: int
     _pose_version: int
-    _pose_cache: dict[str, NDArray[np.float64]]
+    _pose_cache: dict[Any, Any]
+    _node_dofs: dict[str, NDArray[np.int64]]
+    _world: Any
     _contacts_cache: tuple[int, list[WheelContact]]
     _crank_angle: float
 
@@ -58,23 +62,51 @@ class PlantReadouts:
                              field="body", value=body_name)
         return self.built.nodes[node_name].node
 
-    def _pose(self, node_name: str) -> NDArray[np.float64]:
-        """4 x 4 world pose of a body node at the current step, cached until the state
-        changes (the state changes only through ``reset`` and ``step``)."""
+    def _step_cache(self) -> dict[Any, Any]:
+        """Readouts of the current state (poses, Jacobians, the contact point, the speed),
+        emptied when the state changes (``_version``: ``reset``, ``set_state``,
+        ``set_configuration`` and ``step`` move it)."""
         if self._pose_version != self._version:
             self._pose_cache.clear()
             self._pose_version = self._version
-        pose = self._pose_cache.get(node_name)
+        return self._pose_cache
+
+    def _pose(self, node_name: str) -> NDArray[np.float64]:
+        """4 x 4 world pose of a body node at the current step, cached until the state
+        changes (the state changes only through ``reset`` and ``step``)."""
+        cache = self._step_cache()
+        pose = cache.get(node_name)
         if pose is None:
             pose = self.built.nodes[node_name].node.getTransform().matrix()
-            self._pose_cache[node_name] = pose
+            cache[node_name] = pose
         return pose
 
-    def _wheel_geometry(self, wheel: str, cached: bool = False) -> tuple[Any, ...]:
-        """``RollingContacts.wheel_geometry``; ``cached`` uses this step's pose (not inside
-        the integrator)."""
-        pose = self._pose(f"{wheel}_wheel") if cached else None
-        return self.rolling.wheel_geometry(wheel, pose)
+    def _origin(self, node_name: str) -> tuple[float, float, float]:
+        """World position of a body node's origin (floats), cached until the state changes."""
+        cache = self._step_cache()
+        key = ("origin", node_name)
+        origin = cache.get(key)
+        if origin is None:
+            x, y, z = self._pose(node_name)[:3, 3].tolist()
+            origin = cache[key] = (x, y, z)
+        return origin
+
+    def _world_jacobian(self, node_name: str) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """DART's 6 x k world Jacobian of a body node's origin over the k dofs it depends on
+        (rows: angular, then linear velocity) and those dofs' skeleton indices, cached until
+        the state changes."""
+        cache = self._step_cache()
+        key = ("jacobian", node_name)
+        entry = cache.get(key)
+        if entry is None:
+            node = self.built.nodes[node_name].node
+            dofs = self._node_dofs.get(node_name)
+            if dofs is None:
+                dofs = self._node_dofs[node_name] = np.array(
+                    [node.getDependentGenCoordIndex(i)
+                     for i in range(node.getNumDependentGenCoords())], dtype=np.int64)
+            entry = cache[key] = (node.getJacobian(self._world), dofs)
+        return entry
 
     # ------------------------------------------------------------------ named state
     def state(self) -> PlantState:
@@ -175,13 +207,23 @@ class PlantReadouts:
     @property
     def speed(self) -> float:
         """Forward speed (m/s): the rear hub's velocity along the horizontal heading."""
-        rotation = self.rear_frame_node.getTransform().matrix()
-        return float(self.skeleton.getVelocities()[3:6] @ heading_vector(rotation))
+        cache = self._step_cache()
+        speed = cache.get("speed")
+        if speed is None:
+            speed = float(self.skeleton.getVelocities()[3:6]
+                          @ heading_vector(self._pose("rear_frame")))
+            cache["speed"] = speed
+        return speed
 
     @property
     def position(self) -> NDArray[np.float64]:
-        """The rear wheel's contact point (x, y, z) in world axes (m)."""
-        return self._wheel_geometry("rear", cached=True)[4]
+        """The rear wheel's contact point (x, y, z) in world axes (m; a copy of the value
+        cached for the current state)."""
+        cache = self._step_cache()
+        point = cache.get("position")
+        if point is None:
+            point = cache["position"] = np.array(self._rim_contact("rear")[0])
+        return point.copy()
 
     @property
     def rear_wheel_rate(self) -> float:
@@ -253,20 +295,62 @@ class PlantReadouts:
         once per step; the records are shared, do not modify them)."""
         if self._contacts_cache[0] == self._version:
             return list(self._contacts_cache[1])
-        contacts = []
-        for wheel in WHEELS:
-            node, rotation, centre, axis, point, normal, _, _ = self._wheel_geometry(
-                wheel, cached=True)
-            omega = node.getAngularVelocity()
-            velocity = node.getLinearVelocity() + cross(omega, point - centre)
-            forward, lateral, camber = wheel_frame(axis, normal)
-            contacts.append(WheelContact(
-                wheel=wheel, point=point, normal=normal, forward=forward, lateral=lateral,
-                contact_velocity=velocity, spin_rate=float(omega @ axis), camber=camber,
-                penetration=penetration_depth(point, normal, self.road),
-                body=f"{wheel}_wheel"))
+        contacts = [self._wheel_contact(wheel) for wheel in WHEELS]
         self._contacts_cache = (self._version, contacts)
         return list(contacts)
+
+    def _rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
+        """(contact point p, road normal n, axis a, centre c) of a wheel as floats: the rim
+        point lowest along the road normal (``contact.contact_point``'s equations; on a
+        curved road the normal found at the point by the same fixed-point iteration)."""
+        radius = self.wheel_radius[wheel]
+        road = self.road
+        (_, ax, _, cx), (_, ay, _, cy), (_, az, _, cz), _ = self._pose(f"{wheel}_wheel").tolist()
+
+        def rim_point(nx: float, ny: float, nz: float) -> tuple[float, float, float]:
+            dot = nx * ax + ny * ay + nz * az
+            wx, wy, wz = nx - dot * ax, ny - dot * ay, nz - dot * az
+            scale = radius / math.sqrt(wx * wx + wy * wy + wz * wz)
+            return cx - scale * wx, cy - scale * wy, cz - scale * wz
+
+        def normal_at(x: float, y: float) -> tuple[float, float, float]:
+            sx, sy = road.slope(x, y)
+            norm = math.sqrt(sx * sx + sy * sy + 1.0)
+            return -sx / norm, -sy / norm, 1.0 / norm
+
+        if isinstance(road, FlatRoad):
+            nx, ny, nz = 0.0, 0.0, 1.0
+        else:
+            nx, ny, nz = normal_at(cx, cy)
+            for _ in range(CONTACT_ITERATIONS):
+                px, py, _ = rim_point(nx, ny, nz)
+                nx, ny, nz = normal_at(px, py)
+        return rim_point(nx, ny, nz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz)
+
+    def _wheel_contact(self, wheel: str) -> WheelContact:
+        """One wheel's ``WheelContact`` (``contact.py``'s equations in Python floats: numpy
+        costs more per call on 3-vectors than the arithmetic): the point of ``_rim_contact``,
+        the material point's velocity v_c + w x (p - c), the wheel frame f = unit(a x n),
+        l = n x f, the camber asin(a . n)."""
+        node = self.wheel_nodes[wheel]
+        road = self.road
+        (px, py, pz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz) = self._rim_contact(wheel)
+        wx_, wy_, wz_ = node.getAngularVelocity().tolist()
+        vx, vy, vz = node.getLinearVelocity().tolist()
+        dx, dy, dz = px - cx, py - cy, pz - cz
+        fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
+        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+        fx, fy, fz = fx / norm, fy / norm, fz / norm
+        return WheelContact(
+            wheel=wheel, point=np.array([px, py, pz]), normal=np.array([nx, ny, nz]),
+            forward=np.array([fx, fy, fz]),
+            lateral=np.array([ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx]),
+            contact_velocity=np.array([vx + wy_ * dz - wz_ * dy, vy + wz_ * dx - wx_ * dz,
+                                       vz + wx_ * dy - wy_ * dx]),
+            spin_rate=wx_ * ax + wy_ * ay + wz_ * az,
+            camber=math.asin(max(-1.0, min(1.0, ax * nx + ay * ny + az * nz))),
+            penetration=(road.height(px, py) - pz) * nz, body=f"{wheel}_wheel",
+            angular_velocity=np.array([wx_, wy_, wz_]))
 
     def body_centre(self, body_name: str) -> NDArray[np.float64]:
         """Centre of mass (world axes) of a model body, or of a plant body node (a node's
