@@ -20,6 +20,7 @@ from .binding import check_host, check_port
 from .events import EventQueue
 from .loop import SimulationLoop
 from .loop_writer import LoopWriter
+from .pacing_ride import PacedSimulation
 from .session import TITLE, Session, help_markdown
 from .sessions import SessionManager, default_max_sessions
 from .simulation import (
@@ -105,9 +106,10 @@ class Workbench:
                                            max_sessions=self.max_sessions)
 
     def make_simulation(self) -> Simulation:
-        """A fresh simulation of the loaded model, course and starting settings."""
-        return Simulation(self.base_model, settings=self.settings,
-                          plant_factory=self.plant_factory, course=self.course)
+        """A fresh simulation of the loaded model, course and starting settings, with the time
+        trial's pacing choice (``workbench.gui.pacing_ride``)."""
+        return PacedSimulation(self.base_model, settings=self.settings,
+                               plant_factory=self.plant_factory, course=self.course)
 
     def _session(self, target: viser.ViserServer | viser.ClientHandle,
                  simulation: Simulation) -> Session:

@@ -27,6 +27,7 @@ from .eigen_worker import EigenWorker
 from .events import EventQueue
 from .loop import LoopStats, SimulationLoop
 from .loop_writer import LoopWriter
+from .pacing_panel import PacingControls, WPrimePlot
 from .plots import EigenPlot, TimeSeriesPlot
 from .scene import Scene
 from .simulation import SCENARIOS, TIME_TRIAL, Simulation, Snapshot, format_duration
@@ -81,6 +82,7 @@ class Session:
                                  live_fields=simulation.live_fields, speed_factor=speed_factor,
                                  paused=paused, write=write)
         self.controls.follow.on_update(lambda _: self._set_follow(self.controls.follow.value))
+        self.pacing = PacingControls(gui, self.events, simulation)
         gui.main_panel.dock_right()
         self.plots_panel = gui.add_panel()
         with self.plots_panel.add_tab("Plots"):
@@ -96,6 +98,7 @@ class Session:
                 gui, "On the course: speed, power, cadence",
                 ("speed (km/h)", "power (W / 10)", "cadence (rpm)"), window=1e6,
                 x_label="distance (m)", min_step=COURSE_PLOT_STEP)
+            self.wprime_plot = WPrimePlot(gui)
         with self.plots_panel.add_tab("Help"):
             self.help = gui.add_markdown(help_markdown())
         self.plots_panel.dock_left()
@@ -183,6 +186,7 @@ class Session:
             if pending is not None or stale:
                 self.controls.show_settings(self.simulation.settings,
                                             self.simulation.live_fields)
+                self.pacing.show(self.simulation)
             self.scene.update(snapshot)
             self.roll_steer.append(snapshot.time, (math.degrees(snapshot.roll),
                                                    math.degrees(snapshot.steer)))
@@ -194,8 +198,9 @@ class Session:
                     self.simulation.settings.scenario == TIME_TRIAL and rider is not None:
                 self.course_plot.append(snapshot.distance, (
                     snapshot.speed * 3.6, rider.power.last_power / 10.0, snapshot.cadence_rpm))
-                plots.append(self.course_plot)
-            for plot in plots:
+                plots += [self.course_plot, self.wprime_plot.append(self.simulation,
+                                                                    snapshot.distance)]
+            for plot in filter(None, plots):
                 plot.flush()
             if snapshot.status == "running":  # a capsize's speed must not drag the marker
                 self.eigen_plot.set_speed(snapshot.speed)

@@ -57,9 +57,11 @@ def wprime_rate(power: ArrayLike, balance: ArrayLike, rider: CriticalPower
                     (rider.cp - p) * (rider.wprime - w) / rider.wprime)
 
 
-def wprime_balance(time: ArrayLike, power: ArrayLike, rider: CriticalPower
-                   ) -> NDArray[np.float64]:
-    """W'bal (J) at each of ``time`` (s) for ``power`` (W) at those times (Skiba 2015).
+def wprime_balance(time: ArrayLike, power: ArrayLike, rider: CriticalPower, *,
+                   initial: float | None = None) -> NDArray[np.float64]:
+    """W'bal (J) at each of ``time`` (s) for ``power`` (W) at those times (Skiba 2015),
+    starting from ``initial`` (J; None: full, ``rider.wprime``), so that a live ride can
+    carry the balance on from one interval to the next.
 
     Each interval is ridden at the mean of its two end powers P and integrated exactly:
     W'_{k+1} = W'_k - (P - CP) dt above CP, and
@@ -75,7 +77,7 @@ def wprime_balance(time: ArrayLike, power: ArrayLike, rider: CriticalPower
     mean_power = 0.5 * (p[1:] + p[:-1])
     dt = np.diff(t)
     out = np.empty(t.size)
-    out[0] = balance = rider.wprime
+    out[0] = balance = rider.wprime if initial is None else float(initial)
     cp, w0 = rider.cp, rider.wprime
     for k, (pk, dtk) in enumerate(zip(mean_power.tolist(), dt.tolist()), start=1):
         if pk > cp:
