@@ -45,6 +45,7 @@ def wait_for_plan(simulation: PacedSimulation) -> None:
     assert simulation.plan is not None, simulation.plan_note
 
 
+@pytest.mark.slow  # 10 s: rides 3 s on the DART tyre plant
 def test_the_plans_power_reaches_the_rider_by_distance_across_a_rebuild():
     """With "Optimal plan" the crank power is the library's plan (``pace`` on the same
     course, rider and physiology: its ``power_w`` against ``distance_m``) at the distance
@@ -93,6 +94,7 @@ def test_constant_power_rides_the_slider_and_switching_back_restores_it():
     assert simulation.snapshot().readouts["Pacing"] == "constant power"
 
 
+@pytest.mark.slow  # 10 s: rides 2 s twice on the DART tyre plant
 def test_wprime_readout_is_the_librarys_balance_of_the_ridden_power():
     """350 W at CP 250 W with W' = 10 kJ: the page's balance, metered over the loop's step
     chunks (10 steps here, mean power = crank work / duration), equals ``wprime_balance`` on
