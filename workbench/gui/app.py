@@ -16,6 +16,8 @@ from viser.theme import TitlebarConfig, TitlebarImage
 from ..core.paths import COURSES_DIR, STATIC_DIR
 from ..course.course_files import read_course
 from ..model.files import Model, load_model
+from ..reduced.martin_pointmass import RiderBike
+from ..reduced.martin_pointmass import simulate as pointmass_ride
 from .binding import check_host, check_port
 from .events import EventQueue
 from .loop import SimulationLoop
@@ -90,6 +92,7 @@ class Workbench:
         self.course = course
         self.settings = settings
         self.plant_factory = plant_factory
+        self._pointmass_loaded = False
         self.server = viser.ViserServer(host=self.host, port=options.port, label=TITLE,
                                         verbose=False)
         self.write = LoopWriter(self.server)
@@ -107,9 +110,19 @@ class Workbench:
 
     def make_simulation(self) -> Simulation:
         """A fresh simulation of the loaded model, course and starting settings, with the time
-        trial's pacing choice (``workbench.gui.pacing_ride``)."""
-        return PacedSimulation(self.base_model, settings=self.settings,
-                               plant_factory=self.plant_factory, course=self.course)
+        trial's pacing choice (``workbench.gui.pacing_ride``).
+
+        The first one (the spare ``SessionManager`` builds before any tab connects) also
+        rides the course once on the point-mass model: its first ride in a process imports
+        numba and compiles the kernel (about 100 MB and 1 s), which belongs to the start, not
+        to a visitor's first time trial (the soak counted it as 100 MB of growth)."""
+        simulation = PacedSimulation(self.base_model, settings=self.settings,
+                                     plant_factory=self.plant_factory, course=self.course)
+        if self.course is not None and not self._pointmass_loaded:
+            pointmass_ride(self.course, RiderBike(mass=self.base_model.benchmark.total_mass,
+                                                  cda=Settings.cda, crr=0.004), Settings.power)
+            self._pointmass_loaded = True
+        return simulation
 
     def _session(self, target: viser.ViserServer | viser.ClientHandle,
                  simulation: Simulation) -> Session:
