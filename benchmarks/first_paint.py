@@ -7,8 +7,8 @@ Run ``python benchmarks/first_paint.py [--repeats N]`` (headless Chromium at
 - browser: navigation to the DOM loaded (the client bundle), to "Connecting..." gone (the
   websocket up), to the panel's first control ("Trail (m)") on the page, and to the bicycle's
   first body in the scene (``window.__viserMutable.nodeRefFromName``);
-- server: the connect callback to the tab's session built (its panel, plots and scene
-  queued), from ``SessionManager``.
+- server: the time the tab's session takes to build on viser's event loop (its panel, plots
+  and scene queued; the simulation itself is the spare built in advance).
 
 The baseline, measured in the same run, is a bare viser server with one markdown line: the
 time until that line shows is the browser's own share (bundle parse, React, WebGL context
@@ -74,14 +74,13 @@ def main() -> None:
     bare = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
     bare.gui.add_markdown("bare viser page")
     bench = Workbench(WorkbenchOptions(port=free_port(), max_sessions=2)).start()
-    connects: list[float] = []
     built: list[float] = []
-    bench.server.on_client_connect(lambda client: connects.append(time.perf_counter()))
     make_session = bench.sessions.make_session
 
     def timed_session(client, simulation):
+        start = time.perf_counter()
         session = make_session(client, simulation)
-        built.append(time.perf_counter())
+        built.append(time.perf_counter() - start)
         return session
 
     bench.sessions.make_session = timed_session
@@ -95,7 +94,7 @@ def main() -> None:
                 work.append(open_timed(browser, bench.url, "Trail (m)", "ellipsoid"))
                 while bench.sessions.freed < len(work):  # the closed tab's session freed
                     time.sleep(0.05)
-                server.append(built[-1] - connects[-1])
+                server.append(built[-1])
             browser.close()
     finally:
         bench.stop()
@@ -110,7 +109,7 @@ def main() -> None:
     print(f"  workbench:                  DOM {median(work, 'dom'):.2f}, connected "
           f"{median(work, 'connected'):.2f}, panel {median(work, 'panel'):.2f}, "
           f"bicycle in the scene {median(work, 'scene'):.2f}")
-    print(f"  server: connect -> session built (panel, plots, scene queued) "
+    print(f"  server: the tab's session built on the event loop (panel, plots, scene queued) "
           f"{statistics.median(server):.2f}")
     floor = median(base, "panel")
     print(f"  panel / baseline {median(work, 'panel') / floor:.2f}, scene / baseline "

@@ -11,8 +11,15 @@ from contextlib import nullcontext
 from pathlib import Path
 
 import pytest
-from test_gui_browser import CHROMIUM, CHROMIUM_ARGS, PAGES, free_port, open_page, \
-    playwright_api, wait_for
+from test_gui_browser import (
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    PAGES,
+    free_port,
+    open_page,
+    playwright_api,
+    wait_for,
+)
 
 import workbench.plant.plant as plant_module
 from workbench.gui.app import Workbench, WorkbenchOptions

@@ -25,8 +25,9 @@ from __future__ import annotations
 
 import math
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -69,7 +70,7 @@ class PacingSettings:
     cp: float = 250.0
     wprime_kj: float = 20.0
 
-    def with_value(self, name: str, value: Any) -> "PacingSettings":
+    def with_value(self, name: str, value: Any) -> PacingSettings:
         """A copy with ``name`` set; ModelError for an unknown field or a value outside its
         range."""
         if name == "pacing":
