@@ -9,7 +9,7 @@ message) on the worker thread.
 from __future__ import annotations
 
 import threading
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,13 +23,21 @@ EIGEN_SPEEDS: NDArray[np.float64] = np.linspace(0.0, 10.0, 201)
 """Speeds (m/s) of the eigenvalue plot: 0 to 10 m/s as in Meijaard 2007 Fig. 3."""
 
 
-class EigenWorker:
-    """Computes ``eigen(model, EIGEN_SPEEDS)`` for the newest submitted model on its thread."""
+def knife_edge_sweep(model: Model) -> EigenResult:
+    """The rolling (knife-edge) model's eigenvalues over ``EIGEN_SPEEDS`` (Meijaard 2007)."""
+    return eigen(model, EIGEN_SPEEDS)
 
-    def __init__(self, on_result: Callable[[Model, EigenResult], None],
-                 on_error: Callable[[str], None] = lambda message: None) -> None:
+
+class EigenWorker:
+    """Computes ``compute(model)`` (by default ``knife_edge_sweep``) for the newest submitted
+    model on its thread."""
+
+    def __init__(self, on_result: Callable[[Model, Any], None],
+                 on_error: Callable[[str], None] = lambda message: None, *,
+                 compute: Callable[[Model], Any] = knife_edge_sweep) -> None:
         self.on_result = on_result
         self.on_error = on_error
+        self.compute = compute
         self._lock = threading.Lock()
         self._wanted: Model | None = None
         self._wakeup = threading.Event()
@@ -60,7 +68,7 @@ class EigenWorker:
             if model is None:
                 continue
             try:
-                result = eigen(model, EIGEN_SPEEDS)
+                result = self.compute(model)
             except ModelError as error:
                 self.on_error(str(error))
                 continue

@@ -11,7 +11,7 @@ from __future__ import annotations
 import threading
 from collections import OrderedDict
 from dataclasses import dataclass
-from typing import Union
+from typing import Any, Union
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,15 @@ class SetSpeedFactor:
     factor: float
 
 
-Event = Union[SetValue, Reset, Push, SetPaused, SetSpeedFactor]
+@dataclass(frozen=True)
+class SetModel:
+    """Replace the bicycle by ``model`` (a ``Model``, e.g. a lesson's) and launch it, with its
+    own trail, head angle and rider mass as the settings (``workbench.gui.model_switch``)."""
+
+    model: Any
+
+
+Event = Union[SetValue, Reset, Push, SetPaused, SetSpeedFactor, SetModel]
 
 
 class EventQueue:

@@ -24,7 +24,8 @@ from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from ..core.errors import ModelError
-from .events import Event, EventQueue, SetPaused, SetSpeedFactor
+from .events import Event, EventQueue, SetModel, SetPaused, SetSpeedFactor
+from .model_switch import switch_model
 
 MAX_LAG = 0.25
 """Wall seconds the simulation may fall behind before the clock is re-anchored."""
@@ -130,6 +131,8 @@ class SimulationLoop:
                 elif isinstance(event, SetSpeedFactor):
                     self.speed_factor = min(max(float(event.factor), MIN_SPEED_FACTOR),
                                             MAX_SPEED_FACTOR)
+                elif isinstance(event, SetModel):
+                    switch_model(self.simulation, event.model)
                 else:
                     self.simulation.apply(event)
             except ModelError as error:

@@ -99,18 +99,34 @@ def eigen_summary(result: EigenResult | None) -> str:
     band = "none" if stable is None else \
         f"{_speed_text(stable[0])} to {_speed_text(stable[1])}"
     return (f"**Weave speed {_speed_text(result.weave_speed)}**, capsize speed "
-            f"{_speed_text(result.capsize_speed)}; self-stable {band}")
+            f"{_speed_text(result.capsize_speed)}; self-stable {band} (shaded)")
+
+
+Y_RANGE = (-10.0, 10.0)
+"""Real parts shown (1/s), as Meijaard 2007 Fig. 3."""
+PLOT_PADDING = (14, 10, 0, 0)
+"""Pixels around the plot (top, right, bottom, left): room for the top tick's label."""
+BAND_COLOUR = "rgba(44, 160, 44, 0.15)"
+
+
+def band_series(label: str) -> uplot.Series:
+    """A shaded band: a series at the top of the range where it applies (NaN elsewhere),
+    filled down to the bottom of the range, with no line."""
+    return uplot.Series(label=label, stroke=BAND_COLOUR, width=0, fill=BAND_COLOUR,
+                        fillTo=Y_RANGE[0], spanGaps=False)
 
 
 class EigenPlot:
     """Real parts of the eigenvalues against speed, with weave, capsize and current speeds
-    marked as points on the zero line (Meijaard 2007, Fig. 3)."""
+    marked as points on the zero line (Meijaard 2007, Fig. 3), the self-stable band shaded,
+    and in the tyre scenarios the tyre plant's weave and capsize (``set_tyre``)."""
 
     LABELS = ("weave", "weave (2nd root)", "capsize", "castering", "weave speed",
-              "capsize speed", "current speed")
+              "capsize speed", "current speed", "self-stable", "tyre weave", "tyre capsize")
 
     def __init__(self, gui: viser.GuiApi) -> None:
         self.result: EigenResult | None = None
+        self.tyre: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self.last_sent: tuple[np.ndarray, ...] = ()
         self.speed = 0.0
         lines = tuple(uplot.Series(label=label, stroke=colour, width=2)
@@ -118,24 +134,31 @@ class EigenPlot:
         markers = tuple(
             uplot.Series(label=label, stroke=colour, width=0, auto=False, spanGaps=False,
                          points=uplot.Series_Points(show=True, size=11, fill=colour))
-            for label, colour in zip(self.LABELS[4:], ("#000000", "#8c564b", "#e377c2")))
+            for label, colour in zip(self.LABELS[4:7], ("#000000", "#8c564b", "#e377c2")))
+        tyre = tuple(uplot.Series(label=label, stroke=colour, width=2, dash=(6.0, 4.0))
+                     for label, colour in zip(self.LABELS[8:], ("#d62728", "#2ca02c")))
         self.handle = gui.add_uplot(
-            data=tuple(np.zeros(2) for _ in range(8)),
-            series=(uplot.Series(label="v (m/s)"),) + lines + markers,
-            title="Eigenvalues: real parts against speed",
+            data=tuple(np.zeros(2) for _ in range(len(self.LABELS) + 1)),
+            series=(uplot.Series(label="v (m/s)"),) + lines + markers
+            + (band_series(self.LABELS[7]),) + tyre,
+            title="Eigenvalues: real parts (growth rate) against speed",
             scales={"x": uplot.Scale(time=False, auto=True),
-                    "y": uplot.Scale(auto=False, range=(-10.0, 10.0))},
-            axes=(uplot.Axis(label="speed (m/s)"), uplot.Axis(label="Re (1/s)")), aspect=1.3)
+                    "y": uplot.Scale(auto=False, range=Y_RANGE)},
+            axes=(uplot.Axis(label="speed (m/s)"), uplot.Axis(label="Re (1/s)")),
+            legend=uplot.Legend(show=True, live=False), padding=PLOT_PADDING, aspect=1.3)
         self.summary = gui.add_markdown(eigen_summary(None))
 
     def columns(self) -> tuple[np.ndarray, ...]:
-        """(speed, four real-part series, three marker series) with the marker speeds
-        inserted into the speed grid; markers are NaN away from their own speed."""
+        """(speed, four real-part series, three marker series, the self-stable band, the
+        tyre plant's weave and capsize) with the marker speeds and band edges inserted into
+        the speed grid; markers are NaN away from their own speed, the band NaN outside."""
         result = self.result
         if result is None:
-            return tuple(np.zeros(2) for _ in range(8))
+            return tuple(np.zeros(2) for _ in range(len(self.LABELS) + 1))
         marks = [result.weave_speed, result.capsize_speed, self.speed]
-        extra = [v for v in marks if v is not None and math.isfinite(v)]
+        stable = result.stable_range
+        edges = [] if stable is None else [stable[0], min(stable[1], result.speeds[-1])]
+        extra = [v for v in marks + edges if v is not None and math.isfinite(v)]
         speeds = np.unique(np.concatenate([result.speeds, extra]))
         real = result.eigenvalues.real
         lines = [np.interp(speeds, result.speeds, real[:, k]) for k in range(4)]
@@ -145,11 +168,27 @@ class EigenPlot:
             if v is not None and math.isfinite(v):
                 column[np.argmin(np.abs(speeds - v))] = 0.0
             markers.append(column)
-        return (speeds, *lines, *markers)
+        band = np.full(speeds.shape, np.nan)
+        if stable is not None:
+            band[(speeds >= stable[0] - 1e-9) & (speeds <= stable[1] + 1e-9)] = Y_RANGE[1]
+        tyre = [np.full(speeds.shape, np.nan), np.full(speeds.shape, np.nan)]
+        if self.tyre is not None:
+            tyre_speeds, weave, capsize = self.tyre
+            inside = (speeds >= tyre_speeds[0]) & (speeds <= tyre_speeds[-1])
+            for column, values in zip(tyre, (weave, capsize)):
+                column[inside] = np.interp(speeds[inside], tyre_speeds, values)
+        return (speeds, *lines, *markers, band, *tyre)
 
     def set_result(self, result: EigenResult) -> None:
-        """Show a new eigenvalue sweep."""
+        """Show a new eigenvalue sweep (the tyre plant's curves go until ``set_tyre``)."""
         self.result = result
+        self.tyre = None
+        self.flush()
+
+    def set_tyre(self, speeds: np.ndarray, weave: np.ndarray, capsize: np.ndarray) -> None:
+        """Show the tyre plant's weave and capsize real parts (1/s) at ``speeds`` (m/s)."""
+        self.tyre = (np.asarray(speeds, dtype=float), np.asarray(weave, dtype=float),
+                     np.asarray(capsize, dtype=float))
         self.flush()
 
     def set_speed(self, speed: float) -> None:

@@ -133,6 +133,8 @@ class Scene:
         self.bodies: list[RigidBody] = []
         self.ground_height = 0.0
         """Height (m) of the ground grid: 0, or just below the lowest point of a course."""
+        self.held = False
+        """True while ``show_poses`` holds the bodies (a mode animation): ``update`` waits."""
 
     def set_course(self, course: Any) -> None:
         """The course as a 3 m wide road ribbon coloured by gradient (blue downhill, grey
@@ -198,6 +200,21 @@ class Scene:
                 steer_axis_drawn = True
             self.body_frames[body.name] = frame
 
+    def show_poses(self, poses: dict[str, tuple[Any, Any]]) -> None:
+        """Hold the bodies at ``poses`` (name -> (position relative to ``/world/bicycle``,
+        rotation), e.g. ``workbench.reduced.mode_poses.linear_poses``) until ``release``."""
+        self.held = True
+        self.forces.visible = False
+        for name, (position, rotation) in poses.items():
+            frame = self.body_frames.get(name)
+            if frame is not None:
+                frame.position = np.asarray(position, dtype=float)
+                frame.wxyz = quaternions_wxyz(np.asarray(rotation, dtype=float))
+
+    def release(self) -> None:
+        """Let ``update`` draw the simulation's snapshots again."""
+        self.held = False
+
     def update(self, snapshot: Any) -> None:
         """Move every node to ``snapshot`` (a ``workbench.gui.simulation.Snapshot``).
 
@@ -206,7 +223,10 @@ class Scene:
         so every child, the tyre-force lines included, is written within a few metres of its
         parent (the client culls by bounds), and the drawn points are the plant's world points
         less that one origin. Following moves ``/world`` by minus the same point, so the
-        camera's target rides up and down the course's hills with the bicycle."""
+        camera's target rides up and down the course's hills with the bicycle. Nothing
+        while ``held`` (a mode animation shows its own poses)."""
+        if self.held:
+            return
         position = np.asarray(snapshot.position, dtype=float)
         origin = np.array([position[0], position[1],
                            position[2] if position.size > 2 else 0.0])

@@ -20,16 +20,21 @@ import numpy as np
 import viser
 
 from ..core.paths import STATIC_DIR
+from ..linearisation.tyre_stability import TyreStability
 from ..model.files import Model
 from ..reduced.whipple import EigenResult
 from .controls import Controls
+from .eigen_panel import EigenPanel, tyre_sweep
 from .eigen_worker import EigenWorker
 from .events import EventQueue
+from .lessons_tab import LessonsTab
 from .loop import LoopStats, SimulationLoop
 from .loop_writer import LoopWriter
+from .mode_animation import ModeAnimation
 from .plots import EigenPlot, TimeSeriesPlot
 from .scene import Scene
-from .simulation import SCENARIOS, TIME_TRIAL, Simulation, Snapshot, format_duration
+from .simulation import SCENARIOS, TIME_TRIAL, TYRE_SCENARIOS, Simulation, Snapshot, \
+    format_duration
 
 TITLE = "Cycling dynamics workbench"
 
@@ -82,11 +87,16 @@ class Session:
                                  paused=paused, write=write)
         self.controls.follow.on_update(lambda _: self._set_follow(self.controls.follow.value))
         gui.main_panel.dock_right()
+        self.scene = Scene(target)
         self.plots_panel = gui.add_panel()
         with self.plots_panel.add_tab("Plots"):
             self.roll_steer = TimeSeriesPlot(gui, "Roll and steer (deg)", ("roll", "steer"),
                                              unit="deg")
             self.eigen_plot = EigenPlot(gui)
+            self.eigen_panel = EigenPanel(gui, self.events)
+            self.modes = ModeAnimation(gui, scene=self.scene, events=self.events, write=write,
+                                       model=lambda: self.simulation.model,
+                                       resume_paused=lambda: self.controls.paused)
             self.forces_plot = TimeSeriesPlot(gui, "Lateral tyre force (N)",
                                               ("front", "rear"), unit="N")
             self.camber_plot = TimeSeriesPlot(
@@ -96,20 +106,23 @@ class Session:
                 gui, "On the course: speed, power, cadence",
                 ("speed (km/h)", "power (W / 10)", "cadence (rpm)"), window=1e6,
                 x_label="distance (m)", min_step=COURSE_PLOT_STEP)
+        with self.plots_panel.add_tab("Lessons"):
+            self.lessons = LessonsTab(gui, events=self.events, write=write,
+                                      show_model=lambda model: self.eigen_worker.submit(model))
         with self.plots_panel.add_tab("Help"):
             self.help = gui.add_markdown(help_markdown())
         self.plots_panel.dock_left()
         self.plots_panel.set_width(440)
-        self.scene = Scene(target)
         if simulation.course is not None:
             self.scene.set_course(simulation.course)
         self.eigen_worker = EigenWorker(self._eigen_ready, self._eigen_failed)
+        self.tyre_worker = EigenWorker(self._tyre_ready, self._eigen_failed, compute=tyre_sweep)
         simulation.on_model_change = self._model_changed
         self.loop = SimulationLoop(simulation, self.events, publish=self._publish,
                                    on_error=self._show_error, publish_rate=publish_rate,
                                    speed_factor=speed_factor, paused=paused)
         self._draw_model(simulation.model)
-        self.eigen_worker.submit(simulation.model)
+        self._model_changed(simulation.model)
 
     # -- life cycle -----------------------------------------------------------------------
     def start(self) -> "Session":
@@ -120,14 +133,18 @@ class Session:
     def stop(self) -> None:
         """Stop the loop and the eigen worker (the tab's handles go with its connection)."""
         self.closing = True
+        self.modes.stop()
         self.loop.stop()
         self.eigen_worker.stop()
+        self.tyre_worker.stop()
 
     # -- callbacks from the other threads -------------------------------------------------
     def _model_changed(self, model: Model) -> None:
         """On the simulation thread: a new model (geometry or reset). Recompute eigenvalues
         off-thread and redraw the bodies at the next publish."""
         self.eigen_worker.submit(model)
+        if self.simulation.settings.scenario in TYRE_SCENARIOS:
+            self.tyre_worker.submit(model)
         with self._lock:
             self._pending_model = model
 
@@ -140,6 +157,18 @@ class Session:
             return
         with self.target.atomic():
             self.eigen_plot.set_result(result)
+            self.eigen_panel.set_result(result)
+
+    def _tyre_ready(self, model: Model, tyre: TyreStability) -> None:
+        if model is self.eigen_model:
+            self.write(lambda: self._draw_tyre_eigenvalues(tyre))
+
+    def _draw_tyre_eigenvalues(self, tyre: TyreStability) -> None:
+        if self.closing:
+            return
+        with self.target.atomic():
+            self.eigen_plot.set_tyre(tyre.speeds, tyre.tyre_weave.real, tyre.tyre_capsize)
+            self.eigen_panel.set_tyre(tyre)
 
     def _eigen_failed(self, message: str) -> None:
         self._show_error(message)

@@ -1,0 +1,186 @@
+"""Issue 14 parts 1-3 on the server, without a browser: the Lessons tab sets the workbench up
+and checks answers, the mode animation drives the 3D bodies through the eigenvector, and the
+eigenvalue view shows imaginary parts, the self-stable band and what the speeds mean.
+
+One presenter-mode workbench on the linear stand-in plant (``gui_stand_in``) for the module;
+what the page shows is read from the server's GUI and scene handles."""
+
+from __future__ import annotations
+
+import math
+import socket
+import time
+
+import numpy as np
+import pytest
+from gui_stand_in import LinearStandInPlant
+
+from workbench import load_model
+from workbench.experiments.lessons import lesson_names, load_lesson
+from workbench.gui.app import Workbench, WorkbenchOptions
+from workbench.gui.eigen_panel import speed_meanings
+from workbench.gui.events import SetModel
+from workbench.gui.mode_animation import ROLL_AMPLITUDE_DEG
+from workbench.reduced.mode_poses import roll_steer_of
+from workbench.reduced.whipple import eigen
+
+WEAVE_STEER_TO_ROLL = 1.2979
+"""|steer / roll| of the benchmark's weave at 5 m/s (docs/teaching.md, from the eigenvector of
+Meijaard 2007's published matrices: eigenvalue -0.7753 + 4.4649i, Table 2)."""
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def wait_for(condition, timeout: float = 20.0, interval: float = 0.02):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = condition()
+        if value:
+            return value
+        time.sleep(interval)
+    raise AssertionError(f"condition not met within {timeout} s")
+
+
+@pytest.fixture(scope="module")
+def bench():
+    workbench = Workbench(WorkbenchOptions(port=free_port(), model="road59", course=None,
+                                           shared=True, publish_rate=20.0),
+                          plant_factory=LinearStandInPlant).start()
+    yield workbench
+    workbench.stop()
+
+
+def rotation(wxyz) -> np.ndarray:
+    w, x, y, z = (float(v) for v in wxyz)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def test_every_lesson_sets_up_its_scenario_model_and_settings(bench):
+    """Opening each lesson posts its model, scenario and settings; the simulation applies them
+    (the two-mass-skate lesson's model goes to the eigenvalue plot only: its skate wheels
+    cannot roll in the 3D plant). The time trial needs a course, which this bench has not:
+    its lesson is refused with the clear message instead."""
+    tab = bench.shared.lessons
+    assert len(tab.lessons) == len(lesson_names()) >= 6
+    for name in lesson_names():
+        lesson = load_lesson(name)
+        errors = len(bench.shared.errors)
+        tab.open(name)
+        if lesson.scenario == "Time trial":
+            wait_for(lambda: len(bench.shared.errors) > errors)
+            assert "course" in bench.shared.errors[-1]
+            continue
+        wait_for(lambda: bench.simulation.settings.scenario == lesson.scenario)
+        settings = bench.simulation.settings
+        for field, value in lesson.settings.items():
+            wait_for(lambda: getattr(bench.simulation.settings, field) == pytest.approx(value))
+        if name.startswith("c_"):
+            wait_for(lambda: bench.shared.eigen_model is not None and
+                     bench.shared.eigen_model.benchmark.is_skate("R"))
+            assert "linear model only" in tab.note.content
+            assert bench.simulation.model.benchmark.rR > 0  # the plant kept its bicycle
+        else:
+            wait_for(lambda: bench.simulation.model.name == load_model(lesson.model).name)
+        assert tab.folders[name].visible
+        assert sum(folder.visible for folder in tab.folders.values()) == 1
+        del settings
+
+
+def test_a_check_is_right_on_the_measured_value_and_wrong_two_tolerances_away(bench):
+    """Lesson (a): the weave speed is measured by the library (Meijaard 2007 Table 2:
+    4.2924 m/s) and the verdict shows it beside the published figure and its source."""
+    tab = bench.shared.lessons
+    tab.open("a_self_stability")
+    check = tab.checks["a1"]
+    measured = tab.measure("a1")
+    assert measured == pytest.approx(4.29238253634111, abs=1e-6)
+    right = tab.check("a1", measured)
+    assert right.correct
+    wait_for(lambda: "**Right**" in tab.verdicts["a1"].content)
+    assert check.source in tab.verdicts["a1"].content and "4.292" in tab.verdicts["a1"].content
+    wrong = tab.check("a1", measured + 2 * check.tolerance)
+    assert not wrong.correct
+    wait_for(lambda: "**Not quite**" in tab.verdicts["a1"].content)
+
+
+def test_setting_a_model_launches_it_with_its_own_geometry(bench):
+    """``SetModel`` makes the lesson's bicycle the simulation's, with its trail and head angle
+    on the sliders (the benchmark: 0.08 m and 72 deg, Meijaard 2007 Table 1)."""
+    bench.events.post(SetModel(load_model("benchmark")))
+    wait_for(lambda: bench.simulation.model.name == load_model("benchmark").name)
+    settings = bench.simulation.settings
+    assert settings.trail == pytest.approx(0.08) and settings.head_angle_deg == pytest.approx(72)
+    assert bench.simulation.model.rider is None
+
+
+def test_weave_animation_moves_roll_and_steer_in_the_eigenvector_ratio(bench):
+    """Animate on the weave at 5 m/s pauses the simulation and drives the drawn rear and front
+    frames: roll and steer, read back from the scene's rotations, both move, and the ratio of
+    their amplitudes is the eigenvector's |steer/roll| = 1.2979 within 5 %. Stop resumes."""
+    bench.events.post(SetModel(load_model("benchmark")))
+    wait_for(lambda: bench.simulation.model.name == load_model("benchmark").name)
+    wait_for(lambda: set(bench.shared.scene.body_frames) == {"rear_frame", "front_frame",
+                                                             "rear_wheel", "front_wheel"})
+    modes, scene = bench.shared.modes, bench.shared.scene
+    lam = bench.simulation.model.benchmark.lam
+    modes.animate("weave", 5.0)
+    assert modes.shape.steer_to_roll == pytest.approx(WEAVE_STEER_TO_ROLL, abs=1e-4)
+    wait_for(lambda: bench.loop.paused)
+    samples = []
+    deadline = time.monotonic() + 3.0  # more than a period of the slowed clip (2 s)
+    while time.monotonic() < deadline:
+        rear, front = scene.body_frames["rear_frame"], scene.body_frames["front_frame"]
+        samples.append(roll_steer_of(rotation(rear.wxyz), rotation(front.wxyz), lam))
+        time.sleep(1 / 60)
+    roll, steer = np.abs(np.array(samples)).max(axis=0)
+    assert roll == pytest.approx(math.radians(ROLL_AMPLITUDE_DEG), rel=0.05)
+    assert np.ptp(np.array(samples), axis=0).min() > math.radians(5.0)  # both move
+    assert steer / roll == pytest.approx(WEAVE_STEER_TO_ROLL, rel=0.05)
+    assert "0.711 Hz" in modes.summary.content and "damping ratio 0.171" in \
+        modes.summary.content and "halves in 0.89 s" in modes.summary.content
+    modes.stop()
+    wait_for(lambda: not bench.loop.paused and not scene.held)
+
+
+def test_eigenvalue_view_has_frequencies_the_band_and_the_meanings(bench):
+    """The benchmark's sweep: the self-stable band 4.29-6.02 m/s is shaded on both plots (the
+    band series is set exactly there), the frequency plot holds the weave's |Im| / 2 pi
+    (0.711 Hz at 5 m/s, Meijaard 2007 Table 2), and "none" is explained."""
+    bench.events.post(SetModel(load_model("benchmark")))
+    wait_for(lambda: bench.shared.eigen_model is not None and
+             bench.shared.eigen_model.name == load_model("benchmark").name and
+             bench.shared.eigen_plot.result is not None)
+    shared = bench.shared
+    wait_for(lambda: "4.29 m/s" in shared.eigen_panel.meanings.content)
+    columns = shared.eigen_plot.last_sent
+    speeds, band = columns[0], columns[8]
+    shaded = speeds[np.isfinite(band)]
+    assert shaded.min() == pytest.approx(4.2924, abs=1e-3)
+    assert shaded.max() == pytest.approx(6.0243, abs=1e-3)
+    frequency = shared.eigen_panel.frequency.last_sent
+    k = int(np.argmin(np.abs(frequency[0] - 5.0)))
+    assert frequency[1][k] == pytest.approx(4.46486771378823 / (2 * math.pi), abs=1e-3)
+    # the benchmark with its wheels' spin cancelled (lesson c): the weave grows at every
+    # speed (docs/teaching.md: +1.9471 +- 1.1105i at 5 m/s), so there is no weave speed
+    spinless = eigen(load_model("benchmark").benchmark, np.linspace(0, 10, 201),
+                     wheel_spin=False)
+    text = speed_meanings(spinless)
+    assert "**Weave speed none**: the weave grows at every speed" in text
+    assert "Never self-stable" in text
+    negative = eigen(load_model("benchmark").benchmark.replace(c=-0.02),
+                     np.linspace(0, 10, 201))
+    assert "capsize mode (a slow lean) grows wherever" in speed_meanings(negative)
+
+
+def test_relaunch_at_a_typed_speed(bench):
+    """The relaunch box and button (viser reports no clicks on a uPlot) relaunch there."""
+    panel = bench.shared.eigen_panel
+    panel.relaunch_speed.value = 4.6
+    panel.relaunch_at_typed_speed()
+    wait_for(lambda: bench.simulation.settings.launch_speed == pytest.approx(4.6))
