@@ -21,6 +21,7 @@ from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.eigen_panel import speed_meanings
 from workbench.gui.events import SetModel
 from workbench.gui.mode_animation import ROLL_AMPLITUDE_DEG
+from workbench.gui.plots import Y_RANGE
 from workbench.reduced.mode_poses import roll_steer_of
 from workbench.reduced.whipple import eigen
 
@@ -160,7 +161,8 @@ def test_eigenvalue_view_has_frequencies_the_band_and_the_meanings(bench):
     wait_for(lambda: "4.29 m/s" in shared.eigen_panel.meanings.content)
     columns = shared.eigen_plot.last_sent
     speeds, band = columns[0], columns[8]
-    shaded = speeds[np.isfinite(band)]
+    shaded = speeds[band == Y_RANGE[1]]
+    assert np.all(np.isfinite(band)) and set(band) == set(Y_RANGE)  # uPlot draws NaN, no gap
     assert shaded.min() == pytest.approx(4.2924, abs=1e-3)
     assert shaded.max() == pytest.approx(6.0243, abs=1e-3)
     frequency = shared.eigen_panel.frequency.last_sent

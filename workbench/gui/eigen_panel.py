@@ -25,7 +25,7 @@ from ..linearisation.tyre_stability import TyreStability, tyre_stability
 from ..model.files import Model
 from ..reduced.whipple import EigenResult
 from .events import EventQueue, SetValue
-from .plots import BAND_COLOUR, PLOT_PADDING, SERIES_COLOURS
+from .plots import PLOT_PADDING, SERIES_COLOURS, band_column, band_series
 from .simulation import LIMITS
 
 TYRE_SPEEDS = np.linspace(0.5, 10.0, 20)
@@ -105,8 +105,7 @@ class FrequencyPlot:
         self.last_sent: tuple[np.ndarray, ...] = ()
         lines = tuple(uplot.Series(label=label, stroke=colour, width=2)
                       for label, colour in zip(self.LABELS[:4], SERIES_COLOURS))
-        band = uplot.Series(label=self.LABELS[4], stroke=BAND_COLOUR, width=0,
-                            fill=BAND_COLOUR, fillTo=0.0, spanGaps=False)
+        band = band_series(self.LABELS[4], bottom=0.0)
         tyre = uplot.Series(label=self.LABELS[5], stroke=SERIES_COLOURS[0], width=2,
                             dash=(6.0, 4.0))
         self.handle = gui.add_uplot(
@@ -123,12 +122,10 @@ class FrequencyPlot:
         result = self.result
         if result is None:
             return tuple(np.zeros(2) for _ in range(len(self.LABELS) + 1))
-        speeds = np.asarray(result.speeds, dtype=float)
-        frequencies = [np.abs(result.eigenvalues[:, k].imag) / (2 * math.pi) for k in range(4)]
-        band = np.full(speeds.shape, np.nan)
-        if result.stable_range is not None:
-            low, high = result.stable_range
-            band[(speeds >= low) & (speeds <= high)] = FREQUENCY_TOP_HZ
+        speeds, band = band_column(result.speeds, result.stable_range, FREQUENCY_TOP_HZ, 0.0)
+        frequencies = [np.interp(speeds, result.speeds,
+                                 np.abs(result.eigenvalues[:, k].imag) / (2 * math.pi))
+                       for k in range(4)]
         tyre = np.full(speeds.shape, np.nan)
         if self.tyre is not None:
             inside = (speeds >= TYRE_SPEEDS[0]) & (speeds <= TYRE_SPEEDS[-1])

@@ -109,11 +109,31 @@ PLOT_PADDING = (14, 10, 0, 0)
 BAND_COLOUR = "rgba(44, 160, 44, 0.15)"
 
 
-def band_series(label: str) -> uplot.Series:
-    """A shaded band: a series at the top of the range where it applies (NaN elsewhere),
-    filled down to the bottom of the range, with no line."""
+def band_series(label: str, bottom: float = Y_RANGE[0]) -> uplot.Series:
+    """A shaded band (``band_column``): filled down to ``bottom``, with no line."""
     return uplot.Series(label=label, stroke=BAND_COLOUR, width=0, fill=BAND_COLOUR,
-                        fillTo=Y_RANGE[0], spanGaps=False)
+                        fillTo=bottom)
+
+
+def band_column(speeds: np.ndarray, stable: tuple[float, float] | None, top: float,
+                bottom: float) -> tuple[np.ndarray, np.ndarray]:
+    """(speeds with each band edge inside the grid repeated, band values): ``top`` on the
+    self-stable range, ``bottom`` elsewhere, stepping at each edge between the two copies, so
+    the filled band has vertical sides. No NaN: uPlot draws NaN as a point, not a gap."""
+    speeds = np.asarray(speeds, dtype=float)
+    if stable is None:
+        return speeds, np.full(speeds.shape, float(bottom))
+    low, high = stable
+    edges = [v for v in (low, high) if speeds[0] < v < speeds[-1]]
+    grid = np.sort(np.concatenate([np.unique(np.concatenate([speeds, edges])), edges]))
+    band = np.where((grid > low) & (grid < high), float(top), float(bottom))
+    for edge, inside_after in zip((low, high), (True, False)):
+        k = np.flatnonzero(grid == edge)
+        if len(k) == 2:
+            band[k[1 if inside_after else 0]] = top
+        elif len(k) == 1 and low <= grid[k[0]] <= high:
+            band[k[0]] = top
+    return grid, band
 
 
 class EigenPlot:
@@ -156,10 +176,9 @@ class EigenPlot:
         if result is None:
             return tuple(np.zeros(2) for _ in range(len(self.LABELS) + 1))
         marks = [result.weave_speed, result.capsize_speed, self.speed]
-        stable = result.stable_range
-        edges = [] if stable is None else [stable[0], min(stable[1], result.speeds[-1])]
-        extra = [v for v in marks + edges if v is not None and math.isfinite(v)]
-        speeds = np.unique(np.concatenate([result.speeds, extra]))
+        extra = [v for v in marks if v is not None and math.isfinite(v)]
+        speeds, band = band_column(np.unique(np.concatenate([result.speeds, extra])),
+                                   result.stable_range, Y_RANGE[1], Y_RANGE[0])
         real = result.eigenvalues.real
         lines = [np.interp(speeds, result.speeds, real[:, k]) for k in range(4)]
         markers = []
@@ -168,9 +187,6 @@ class EigenPlot:
             if v is not None and math.isfinite(v):
                 column[np.argmin(np.abs(speeds - v))] = 0.0
             markers.append(column)
-        band = np.full(speeds.shape, np.nan)
-        if stable is not None:
-            band[(speeds >= stable[0] - 1e-9) & (speeds <= stable[1] + 1e-9)] = Y_RANGE[1]
         tyre = [np.full(speeds.shape, np.nan), np.full(speeds.shape, np.nan)]
         if self.tyre is not None:
             tyre_speeds, weave, capsize = self.tyre
