@@ -64,9 +64,9 @@ def rotation(wxyz) -> np.ndarray:
 
 def test_every_lesson_sets_up_its_scenario_model_and_settings(bench):
     """Opening each lesson posts its model, scenario and settings; the simulation applies them
-    (the two-mass-skate lesson's model goes to the eigenvalue plot only: its skate wheels
-    cannot roll in the 3D plant). The time trial needs a course, which this bench has not:
-    its lesson is refused with the clear message instead."""
+    and the Scenario menu shows the scenario (the two-mass-skate lesson's model goes to the
+    eigenvalue plot only: its skate wheels cannot roll in the 3D plant). The time trial needs
+    a course, which this bench has not: its lesson is refused with the clear message instead."""
     tab = bench.shared.lessons
     assert len(tab.lessons) == len(lesson_names()) >= 6
     for name in lesson_names():
@@ -78,7 +78,7 @@ def test_every_lesson_sets_up_its_scenario_model_and_settings(bench):
             assert "course" in bench.shared.errors[-1]
             continue
         wait_for(lambda: bench.simulation.settings.scenario == lesson.scenario)
-        settings = bench.simulation.settings
+        wait_for(lambda: bench.shared.controls.scenario.value == lesson.scenario)  # the menu
         for field, value in lesson.settings.items():
             wait_for(lambda: getattr(bench.simulation.settings, field) == pytest.approx(value))
         if name.startswith("c_"):
@@ -90,7 +90,6 @@ def test_every_lesson_sets_up_its_scenario_model_and_settings(bench):
             wait_for(lambda: bench.simulation.model.name == load_model(lesson.model).name)
         assert tab.folders[name].visible
         assert sum(folder.visible for folder in tab.folders.values()) == 1
-        del settings
 
 
 def test_a_check_is_right_on_the_measured_value_and_wrong_two_tolerances_away(bench):
@@ -186,3 +185,24 @@ def test_relaunch_at_a_typed_speed(bench):
     panel.relaunch_speed.value = 4.6
     panel.relaunch_at_typed_speed()
     wait_for(lambda: bench.simulation.settings.launch_speed == pytest.approx(4.6))
+
+
+def test_tyre_plant_eigenvalues_join_the_plot_from_their_own_worker(bench):
+    """In a tyre scenario the session's tyre worker linearises the tyre plant
+    (``tyre_stability`` at 20 speeds) and the plot gains its weave and capsize real parts and
+    the text its critical speeds. On the paper's tyres the benchmark's weave speed moves up
+    from the knife edge's 4.2924 m/s (weave less stable on tyres: Adv. Mech. Eng. 2015, doi
+    10.1177/1687814015622596, as ``workbench tyre-stability`` reports)."""
+    bench.events.post(SetModel(load_model("benchmark")))
+    shared = bench.shared
+    wait_for(lambda: shared.eigen_model is not None and
+             shared.eigen_model.name == load_model("benchmark").name)
+    shared.tyre_worker.submit(shared.eigen_model)
+    wait_for(lambda: shared.eigen_panel.frequency.tyre is not None, timeout=60.0)
+    tyre = shared.eigen_panel.frequency.tyre
+    assert tyre.rolling_weave_speed == pytest.approx(4.2924, abs=1e-3)
+    assert 4.5 < tyre.tyre_weave_speed < 5.5
+    wait_for(lambda: shared.eigen_plot.tyre is not None)
+    speeds, weave = shared.eigen_plot.last_sent[0], shared.eigen_plot.last_sent[9]
+    assert np.all(np.isfinite(weave[(speeds >= 1.0) & (speeds <= 10.0)]))
+    assert f"weave speed {tyre.tyre_weave_speed:.2f} m/s" in shared.eigen_panel.meanings.content

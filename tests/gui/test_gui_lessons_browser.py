@@ -104,6 +104,10 @@ def test_each_lesson_opens_sets_its_scenario_and_checks_answers(browser, bench, 
         page.wait_for_function("document.body.innerText.includes('Right: you said')",
                                timeout=60_000)
         if update:
+            page.evaluate("""() => [...document.querySelectorAll('p')].filter(p =>
+                p.innerText.startsWith('Right: you said') && p.offsetParent)
+                .forEach(p => p.scrollIntoView({block: 'center'}))""")
+            page.wait_for_timeout(1500)
             LESSON_SHOTS.mkdir(parents=True, exist_ok=True)
             capture(page, LESSON_SHOTS / f"{name}.png")
         answer(page, key, check.unit, measured + 2 * check.tolerance)

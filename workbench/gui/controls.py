@@ -85,6 +85,8 @@ class Controls:
         live = set(live_fields)
         self._writing = True
         try:
+            if self.scenario.value != settings.scenario:  # set by a lesson, not the menu
+                self.scenario.value = settings.scenario
             for name, slider in self.sliders.items():
                 value = float(getattr(settings, name))
                 if not math.isclose(slider.value, value, abs_tol=1e-9):

@@ -40,9 +40,9 @@ def check_key(lesson: Lesson, index: int) -> str:
 
 
 def lesson_markdown(lesson: Lesson) -> str:
-    """The lesson's text and numbered steps."""
+    """The lesson's text and numbered steps (its title is the folder's label)."""
     steps = "\n".join(f"{k}. {step}" for k, step in enumerate(lesson.steps, start=1))
-    return (f"### {lesson.title}\n\nScenario **{lesson.scenario}**, model **{lesson.model}**."
+    return (f"Scenario **{lesson.scenario}**, model **{lesson.model}**."
             f"\n\n{lesson.text.strip()}\n\n#### Steps\n\n{steps}")
 
 
