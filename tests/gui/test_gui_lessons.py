@@ -83,7 +83,9 @@ def test_every_lesson_sets_up_its_scenario_model_and_settings(bench):
             wait_for(lambda: getattr(bench.simulation.settings, field) == pytest.approx(value))
         if name.startswith("c_"):
             wait_for(lambda: bench.shared.eigen_model is not None and
-                     bench.shared.eigen_model.benchmark.is_skate("R"))
+                     bench.shared.eigen_model.benchmark.is_skate("R"), timeout=60.0)
+            time.sleep(1.0)  # the scenario's reset after it does not take the plot back
+            assert bench.shared.eigen_model.benchmark.is_skate("R")
             assert "linear model only" in tab.note.content
             assert bench.simulation.model.benchmark.rR > 0  # the plant kept its bicycle
         else:
@@ -152,10 +154,9 @@ def test_eigenvalue_view_has_frequencies_the_band_and_the_meanings(bench):
     """The benchmark's sweep: the self-stable band 4.29-6.02 m/s is shaded on both plots (the
     band series is set exactly there), the frequency plot holds the weave's |Im| / 2 pi
     (0.711 Hz at 5 m/s, Meijaard 2007 Table 2), and "none" is explained."""
-    bench.events.post(SetModel(load_model("benchmark")))
-    wait_for(lambda: bench.shared.eigen_model is not None and
-             bench.shared.eigen_model.name == load_model("benchmark").name and
-             bench.shared.eigen_plot.result is not None)
+    benchmark = load_model("benchmark")
+    bench.events.post(SetModel(benchmark))
+    wait_for(lambda: bench.shared.eigen_model is benchmark, timeout=60.0)
     shared = bench.shared
     wait_for(lambda: "4.29 m/s" in shared.eigen_panel.meanings.content)
     columns = shared.eigen_plot.last_sent
@@ -193,11 +194,11 @@ def test_tyre_plant_eigenvalues_join_the_plot_from_their_own_worker(bench):
     the text its critical speeds. On the paper's tyres the benchmark's weave speed moves up
     from the knife edge's 4.2924 m/s (weave less stable on tyres: Adv. Mech. Eng. 2015, doi
     10.1177/1687814015622596, as ``workbench tyre-stability`` reports)."""
-    bench.events.post(SetModel(load_model("benchmark")))
+    benchmark = load_model("benchmark")
+    bench.events.post(SetModel(benchmark))
     shared = bench.shared
-    wait_for(lambda: shared.eigen_model is not None and
-             shared.eigen_model.name == load_model("benchmark").name)
-    shared.tyre_worker.submit(shared.eigen_model)
+    wait_for(lambda: shared.eigen_model is benchmark, timeout=60.0)
+    shared.tyre_worker.submit(benchmark)
     wait_for(lambda: shared.eigen_panel.frequency.tyre is not None, timeout=60.0)
     tyre = shared.eigen_panel.frequency.tyre
     assert tyre.rolling_weave_speed == pytest.approx(4.2924, abs=1e-3)

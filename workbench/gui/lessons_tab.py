@@ -3,7 +3,8 @@
 Choosing a lesson sets up the workbench the way the controls would: it posts the lesson's
 model (``SetModel``), scenario and settings (``SetValue``) to the session's event queue, and
 shows the lesson's text and steps. A model the 3D plant cannot carry (the two-mass-skate
-bicycle's skate wheels) goes to the eigenvalue plot only (``show_model``), and the tab says so.
+bicycle's skate wheels) goes to the eigenvalue plot only (``show_model``, until the next
+lesson: ``show_model(None)``), and the tab says so.
 
 Each check has a number box and a Check button. The answer is compared with the value the
 library measures (``workbench.experiments.lessons.check_answer``), computed once per check on
@@ -60,7 +61,7 @@ class LessonsTab:
 
     def __init__(self, gui: viser.GuiApi, *, events: EventQueue,
                  write: Callable[[Callable[[], Any]], Any],
-                 show_model: Callable[[Model], None]) -> None:
+                 show_model: Callable[[Model | None], None]) -> None:
         self.events = events
         self.write = write
         self.show_model = show_model
@@ -101,13 +102,14 @@ class LessonsTab:
         self.current = lesson
         model = load_model(lesson.model)
         if plant_can_carry(model):
+            self.show_model(None)
             self.events.post(SetModel(model))
             note = f"Set up: **{lesson.model}** in **{lesson.scenario}**."
         else:
             self.show_model(model)
             note = (f"**{lesson.model}** exists in the linear model only (its wheels are "
-                    "skates, which the 3D plant cannot roll): the eigenvalue plot shows it, "
-                    "the 3D bicycle stays as it was.")
+                    "skates, which the 3D plant cannot roll): the eigenvalue plot shows it "
+                    "until you choose another lesson; the 3D bicycle stays as it was.")
         self.events.post(SetValue("scenario", lesson.scenario))
         for field, value in lesson.settings.items():
             self.events.post(SetValue(field, value))

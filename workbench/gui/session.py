@@ -79,6 +79,9 @@ class Session:
         self._next_readout = 0.0
         self.eigen_result: EigenResult | None = None
         self.eigen_model: Model | None = None
+        self.linear_model: Model | None = None
+        """A bicycle the eigenvalue view shows instead of the plant's (a lesson's
+        two-mass-skate bicycle, which the 3D plant cannot roll), or None."""
         self.events = EventQueue()
         self.simulation = simulation
         gui = target.gui
@@ -108,7 +111,7 @@ class Session:
                 x_label="distance (m)", min_step=COURSE_PLOT_STEP)
         with self.plots_panel.add_tab("Lessons"):
             self.lessons = LessonsTab(gui, events=self.events, write=write,
-                                      show_model=lambda model: self.eigen_worker.submit(model))
+                                      show_model=self.show_linear_model)
         with self.plots_panel.add_tab("Help"):
             self.help = gui.add_markdown(help_markdown())
         self.plots_panel.dock_left()
@@ -138,12 +141,20 @@ class Session:
         self.eigen_worker.stop()
         self.tyre_worker.stop()
 
+    def show_linear_model(self, model: Model | None) -> None:
+        """Show ``model``'s eigenvalues instead of the plant's from now on (None: the plant's
+        again), whatever the simulation resets or rebuilds meanwhile."""
+        self.linear_model = model
+        self.eigen_worker.submit(model or self.simulation.model)
+
     # -- callbacks from the other threads -------------------------------------------------
     def _model_changed(self, model: Model) -> None:
         """On the simulation thread: a new model (geometry or reset). Recompute eigenvalues
-        off-thread and redraw the bodies at the next publish."""
-        self.eigen_worker.submit(model)
-        if self.simulation.settings.scenario in TYRE_SCENARIOS:
+        off-thread (the tyre plant's too in a tyre scenario) and redraw the bodies at the
+        next publish."""
+        linear = self.linear_model
+        self.eigen_worker.submit(linear or model)
+        if linear is None and self.simulation.settings.scenario in TYRE_SCENARIOS:
             self.tyre_worker.submit(model)
         with self._lock:
             self._pending_model = model
