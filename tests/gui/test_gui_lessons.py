@@ -55,6 +55,17 @@ def bench():
     workbench.stop()
 
 
+@pytest.fixture
+def fresh_bench():
+    """A bench of its own: the module's bench carries the lessons' models and settings from
+    the tests before, whose later rebuilds replace the sweep the tyre result belongs to."""
+    workbench = Workbench(WorkbenchOptions(port=free_port(), model="road59", course=None,
+                                           shared=True, publish_rate=20.0),
+                          plant_factory=LinearStandInPlant).start()
+    yield workbench
+    workbench.stop()
+
+
 def rotation(wxyz) -> np.ndarray:
     w, x, y, z = (float(v) for v in wxyz)
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
@@ -188,17 +199,22 @@ def test_relaunch_at_a_typed_speed(bench):
     wait_for(lambda: bench.simulation.settings.launch_speed == pytest.approx(4.6))
 
 
-def test_tyre_plant_eigenvalues_join_the_plot_from_their_own_worker(bench):
+def test_tyre_plant_eigenvalues_join_the_plot_from_their_own_worker(fresh_bench):
     """In a tyre scenario the session's tyre worker linearises the tyre plant
     (``tyre_stability`` at 20 speeds) and the plot gains its weave and capsize real parts and
     the text its critical speeds. On the paper's tyres the benchmark's weave speed moves up
     from the knife edge's 4.2924 m/s (weave less stable on tyres: Adv. Mech. Eng. 2015, doi
     10.1177/1687814015622596, as ``workbench tyre-stability`` reports)."""
+    bench = fresh_bench
     benchmark = load_model("benchmark")
     bench.events.post(SetModel(benchmark))
     shared = bench.shared
-    wait_for(lambda: shared.eigen_model is benchmark, timeout=60.0)
-    shared.tyre_worker.submit(benchmark)
+    # The model the page shows once the switch has settled (the settings it carries may
+    # rebuild it once more): the tyre sweep is drawn only for the model of the current sweep.
+    model = wait_for(lambda: shared.eigen_model if shared.eigen_model is not None
+                     and shared.eigen_model is bench.simulation.model
+                     and shared.eigen_model.name == benchmark.name else None, timeout=60.0)
+    shared.tyre_worker.submit(model)
     wait_for(lambda: shared.eigen_panel.frequency.tyre is not None, timeout=60.0)
     tyre = shared.eigen_panel.frequency.tyre
     assert tyre.rolling_weave_speed == pytest.approx(4.2924, abs=1e-3)
@@ -206,4 +222,5 @@ def test_tyre_plant_eigenvalues_join_the_plot_from_their_own_worker(bench):
     wait_for(lambda: shared.eigen_plot.tyre is not None)
     speeds, weave = shared.eigen_plot.last_sent[0], shared.eigen_plot.last_sent[9]
     assert np.all(np.isfinite(weave[(speeds >= 1.0) & (speeds <= 10.0)]))
-    assert f"weave speed {tyre.tyre_weave_speed:.2f} m/s" in shared.eigen_panel.meanings.content
+    wait_for(lambda: f"weave speed {tyre.tyre_weave_speed:.2f} m/s"
+             in shared.eigen_panel.meanings.content)
