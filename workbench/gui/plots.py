@@ -113,15 +113,16 @@ class EigenPlot:
         self.result: EigenResult | None = None
         self.last_sent: tuple[np.ndarray, ...] = ()
         self.speed = 0.0
+        self.pinned: EigenResult | None = None
         lines = tuple(uplot.Series(label=label, stroke=colour, width=2)
                       for label, colour in zip(self.LABELS[:4], SERIES_COLOURS))
         markers = tuple(
             uplot.Series(label=label, stroke=colour, width=0, auto=False, spanGaps=False,
                          points=uplot.Series_Points(show=True, size=11, fill=colour))
             for label, colour in zip(self.LABELS[4:], ("#000000", "#8c564b", "#e377c2")))
+        self.series = (uplot.Series(label="v (m/s)"),) + lines + markers
         self.handle = gui.add_uplot(
-            data=tuple(np.zeros(2) for _ in range(8)),
-            series=(uplot.Series(label="v (m/s)"),) + lines + markers,
+            data=tuple(np.zeros(2) for _ in range(8)), series=self.series,
             title="Eigenvalues: real parts against speed",
             scales={"x": uplot.Scale(time=False, auto=True),
                     "y": uplot.Scale(auto=False, range=(-10.0, 10.0))},
@@ -133,7 +134,7 @@ class EigenPlot:
         inserted into the speed grid; markers are NaN away from their own speed."""
         result = self.result
         if result is None:
-            return tuple(np.zeros(2) for _ in range(8))
+            return tuple(np.zeros(2) for _ in range(len(self.handle.series)))
         marks = [result.weave_speed, result.capsize_speed, self.speed]
         extra = [v for v in marks if v is not None and math.isfinite(v)]
         speeds = np.unique(np.concatenate([result.speeds, extra]))
@@ -145,7 +146,21 @@ class EigenPlot:
             if v is not None and math.isfinite(v):
                 column[np.argmin(np.abs(speeds - v))] = 0.0
             markers.append(column)
-        return (speeds, *lines, *markers)
+        pinned = [] if self.pinned is None else [
+            np.interp(speeds, self.pinned.speeds, self.pinned.eigenvalues.real[:, k])
+            for k in range(4)]
+        return (speeds, *lines, *markers, *pinned)
+
+    def set_pinned(self, result: EigenResult | None) -> None:
+        """Add a pinned design's four real-part curves, dashed and lighter, as extra series
+        after the markers (``workbench.gui.pin``); None removes them."""
+        self.pinned = result
+        extra = () if result is None else tuple(
+            uplot.Series(label=f"pinned {label}", stroke=colour, width=1.5, dash=(6.0, 4.0),
+                         alpha=0.55)
+            for label, colour in zip(self.LABELS[:4], SERIES_COLOURS))
+        self.handle.series = self.series + extra
+        self.flush()
 
     def set_result(self, result: EigenResult) -> None:
         """Show a new eigenvalue sweep."""
