@@ -21,6 +21,7 @@ from .events import EventQueue
 from .loop import SimulationLoop
 from .loop_writer import LoopWriter
 from .session import TITLE, Session, help_markdown
+from .sharing import handshake_query
 from .sessions import SessionManager, default_max_sessions
 from .simulation import (
     LAUNCH_ROLL_RATE,
@@ -112,9 +113,13 @@ class Workbench:
     def _session(self, target: viser.ViserServer | viser.ClientHandle,
                  simulation: Simulation) -> Session:
         options = self.options
-        return Session(target, simulation, write=self.write,
-                       publish_rate=options.publish_rate, speed_factor=options.speed_factor,
-                       paused=options.paused, load_note=self._load_note)
+        session = Session(target, simulation, write=self.write,
+                          publish_rate=options.publish_rate, speed_factor=options.speed_factor,
+                          paused=options.paused, load_note=self._load_note)
+        tab = target if isinstance(target, viser.ClientHandle) else None
+        session.views.sharing.open(self.url, "" if tab is None else
+                                   handshake_query(self.server, tab.client_id))
+        return session
 
     def _load_note(self) -> str:
         return "presenter mode" if self.sessions is None else self.sessions.load_note()

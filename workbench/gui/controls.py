@@ -40,12 +40,15 @@ class Controls:
         self.scenario.on_update(lambda _: self._post_value("scenario", self.scenario.value))
         self.play = gui.add_button("Play" if paused else "Pause", icon=None)
         self.reset = gui.add_button("Reset")
+        self.push_force, self.push_duration = 10.0, 0.1
+        """The next push's size (N) and duration (s), set by ``workbench.gui.push_view``."""
         self.push = gui.add_button("Push (10 N, 0.1 s)")
         self.slow_motion = gui.add_checkbox("Slow motion (x0.25)", speed_factor < 1.0)
         self.follow = gui.add_checkbox("Camera follows", True)
         self.play.on_click(lambda _: self._toggle_pause())
         self.reset.on_click(lambda _: self.events.post(Reset()))
-        self.push.on_click(lambda _: self.events.post(Push()))
+        self.push.on_click(lambda _: self.events.post(Push(self.push_force,
+                                                             self.push_duration)))
         self.slow_motion.on_update(lambda _: self._post_speed())
         self.sliders: dict[str, Any] = {}
         live = set(live_fields)

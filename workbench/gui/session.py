@@ -27,9 +27,11 @@ from .eigen_worker import EigenWorker
 from .events import EventQueue
 from .loop import LoopStats, SimulationLoop
 from .loop_writer import LoopWriter
+from .plot_views import PlotViews
 from .plots import EigenPlot, TimeSeriesPlot
 from .scene import Scene
 from .simulation import SCENARIOS, TIME_TRIAL, Simulation, Snapshot, format_duration
+from .views import Views
 
 TITLE = "Cycling dynamics workbench"
 
@@ -96,6 +98,8 @@ class Session:
                 gui, "On the course: speed, power, cadence",
                 ("speed (km/h)", "power (W / 10)", "cadence (rpm)"), window=1e6,
                 x_label="distance (m)", min_step=COURSE_PLOT_STEP)
+            self.plot_views = PlotViews(gui, {name: getattr(self, name) for name in (
+                "roll_steer", "eigen_plot", "forces_plot", "camber_plot", "course_plot")})
         with self.plots_panel.add_tab("Help"):
             self.help = gui.add_markdown(help_markdown())
         self.plots_panel.dock_left()
@@ -108,6 +112,7 @@ class Session:
         self.loop = SimulationLoop(simulation, self.events, publish=self._publish,
                                    on_error=self._show_error, publish_rate=publish_rate,
                                    speed_factor=speed_factor, paused=paused)
+        self.views = Views(self, on_error=self._show_error)
         self._draw_model(simulation.model)
         self.eigen_worker.submit(simulation.model)
 
@@ -133,6 +138,7 @@ class Session:
 
     def _eigen_ready(self, model: Model, result: EigenResult) -> None:
         self.eigen_result, self.eigen_model = result, model
+        self.views.eigen_ready(model)
         self.write(lambda: self._draw_eigenvalues(result))
 
     def _draw_eigenvalues(self, result: EigenResult) -> None:
@@ -184,6 +190,9 @@ class Session:
                 self.controls.show_settings(self.simulation.settings,
                                             self.simulation.live_fields)
             self.scene.update(snapshot)
+            self.views.frame(snapshot)
+            self.plot_views.frame(self.simulation.settings.scenario,
+                                  self.simulation.course is not None)
             self.roll_steer.append(snapshot.time, (math.degrees(snapshot.roll),
                                                    math.degrees(snapshot.steer)))
             self.forces_plot.append(snapshot.time, snapshot.lateral_force)

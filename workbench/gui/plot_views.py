@@ -1,0 +1,77 @@
+"""What the plots show, and only where it applies: a one-line explanation under each plot, a
+fixed-scale option for the roll plot (so a 0.04 deg wobble is not drawn as large as a
+weave), the tyre plots only on the tyre scenarios and the course plot only on the course.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import viser
+import viser.uplot as uplot
+
+from .simulation import TIME_TRIAL, TYRE_SCENARIOS
+
+FIXED_ROLL_RANGE_DEG = 10.0
+"""The fixed roll-and-steer scale: -10 to +10 deg."""
+
+EXPLANATIONS = {
+    "roll_steer": "Lean (roll, positive to the right) and steer angle of the bicycle. Above "
+                  "the weave speed a push dies away; below it the wobble grows.",
+    "eigen_plot": "Each curve is how fast a mode grows (above 0) or decays (below 0) at that "
+                  "speed: the bicycle is self-stable where every curve is below 0.",
+    "forces_plot": "Sideways force of the road on each tyre (slip and camber forces, "
+                   "the paper's tyre model).",
+    "camber_plot": "Slip angle (where the tyre points against where it rolls) and camber "
+                   "(the wheel's lean) of each tyre.",
+    "course_plot": "Speed, power and cadence along the course against distance.",
+}
+"""The line under each of the session's plots (by attribute name)."""
+
+
+def applies(plot_name: str, scenario: str, has_course: bool) -> bool:
+    """Whether a plot shows anything in ``scenario``: tyre plots on the tyre plant only, the
+    course plot only on a time trial with a course."""
+    if plot_name in ("forces_plot", "camber_plot"):
+        return scenario in TYRE_SCENARIOS
+    if plot_name == "course_plot":
+        return scenario == TIME_TRIAL and has_course
+    return True
+
+
+class PlotViews:
+    """Built inside the Plots tab after the plots; ``frame(scenario, has_course)`` shows and
+    hides them for the scenario."""
+
+    def __init__(self, gui: viser.GuiApi, plots: dict[str, Any]) -> None:
+        self.plots = plots
+        self.notes: dict[str, Any] = {}
+        roll = plots["roll_steer"].handle
+        self.fixed_scale = gui.add_checkbox(
+            f"Fixed roll scale (+-{FIXED_ROLL_RANGE_DEG:g} deg)", False,
+            order=roll.order - 0.5, hint="off: the plot rescales to fit the data")
+        self.fixed_scale.on_update(lambda _: self.set_fixed_scale(self.fixed_scale.value))
+        for name, plot in plots.items():
+            after = getattr(plot, "summary", plot.handle)  # below the eigen plot's summary
+            self.notes[name] = gui.add_markdown(f"*{EXPLANATIONS[name]}*",
+                                                order=after.order + 0.5)
+        self.scenario: tuple[str, bool] | None = None
+
+    def set_fixed_scale(self, fixed: bool) -> None:
+        """Fix the roll plot's y range to +-``FIXED_ROLL_RANGE_DEG`` (or let it rescale).
+        Assigning a handle's props is safe from viser's callback threads (it queues)."""
+        handle = self.plots["roll_steer"].handle
+        y = uplot.Scale(auto=False, range=(-FIXED_ROLL_RANGE_DEG, FIXED_ROLL_RANGE_DEG)) \
+            if fixed else uplot.Scale(auto=True)
+        handle.scales = {"x": uplot.Scale(time=False, auto=True), "y": y}
+
+    def frame(self, scenario: str, has_course: bool) -> None:
+        """Show only the plots that apply (sent only when the scenario changed)."""
+        if self.scenario == (scenario, has_course):
+            return
+        self.scenario = (scenario, has_course)
+        for name, plot in self.plots.items():
+            visible = applies(name, scenario, has_course)
+            for handle in (plot.handle, self.notes[name], getattr(plot, "summary", None)):
+                if handle is not None and handle.visible != visible:
+                    handle.visible = visible

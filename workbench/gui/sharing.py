@@ -1,0 +1,174 @@
+"""Sharing and export: the current settings as a link that reopens the same set-up, the run
+as CSV, and a screenshot of the 3D view.
+
+viser's page does not tell the server its own address: the client opens its websocket on the
+page's address with the query string cut off (viser 1.1.1, ``getDefaultServerFromUrl``). It
+does take the websocket address from a ``?websocket=`` parameter, query string and all, and
+the server sees that address's path in the websocket handshake. So the link is
+
+    http://HOST:PORT/?websocket=ws%3A%2F%2FHOST%3APORT%2F%3Ftrail%3D0.1%26...
+
+and on connect the server reads the handshake path of the tab (``handshake_query``) and
+applies its settings (``settings_events``) before the simulation's first step. The same
+query, ``?trail=0.1&head_angle_deg=72&...``, is what ``settings_query`` writes.
+"""
+
+from __future__ import annotations
+
+import io
+from typing import Any, Callable
+from urllib.parse import parse_qsl, quote, urlencode, urlsplit
+
+import viser
+from matplotlib.image import imsave
+
+from ..core.errors import ModelError
+from .events import SetValue
+from .run_record import RunRecord
+from .simulation import LIMITS, Settings
+
+SHARED_FIELDS = ("scenario",) + tuple(LIMITS)
+"""The settings a link carries, in the order they are applied (the scenario first)."""
+
+SCREENSHOT_SIZE = (720, 1280)
+"""Height and width (px) asked of the browser for a screenshot (it may give less)."""
+
+
+def settings_query(settings: Settings) -> str:
+    """``scenario=...&trail=0.08&...``: every shared setting, numbers as ``%g`` (SI units,
+    degrees in the ``_deg`` fields)."""
+    pairs = [("scenario", settings.scenario)]
+    pairs += [(name, f"{float(getattr(settings, name)):.10g}") for name in LIMITS]
+    return urlencode(pairs)
+
+
+def settings_events(query: str, settings: Settings) -> list[SetValue]:
+    """The ``SetValue`` events that turn ``settings`` into the query's (only the fields that
+    differ), checked first: ModelError naming the field for an unknown one or a value
+    outside its slider's range, and then nothing is applied."""
+    values = dict(parse_qsl(query.lstrip("?"), keep_blank_values=True))
+    unknown = sorted(set(values) - set(SHARED_FIELDS))
+    if unknown:
+        raise ModelError(f"not a setting a link can carry (known: {', '.join(SHARED_FIELDS)})",
+                         field=unknown[0], value=values[unknown[0]], source="link")
+    checked = settings
+    for name in SHARED_FIELDS:
+        if name in values:
+            checked = checked.with_value(name, values[name])
+    return [SetValue(name, getattr(checked, name)) for name in SHARED_FIELDS
+            if name in values and getattr(checked, name) != getattr(settings, name)]
+
+
+def share_link(page_url: str, settings: Settings) -> str:
+    """The link to ``page_url`` (``http://host:port``) that reopens ``settings``."""
+    base = page_url.rstrip("/")
+    socket = base.replace("https://", "wss://").replace("http://", "ws://")
+    return f"{base}/?websocket={quote(f'{socket}/?{settings_query(settings)}', safe='')}"
+
+
+def link_query(link: str) -> str:
+    """The settings query of a link: the one inside its ``websocket`` parameter if it has
+    one (a ``share_link``), else its own query string."""
+    query = urlsplit(link.strip()).query
+    inner = dict(parse_qsl(query)).get("websocket")
+    return urlsplit(inner).query if inner else query
+
+
+def handshake_query(server: viser.ViserServer, client_id: int) -> str:
+    """The query string of the websocket handshake of tab ``client_id`` ("" if none).
+
+    viser 1.1.1 keeps each tab's ``websockets`` connection (whose ``request.path`` is the
+    handshake path) in its websocket server's ``_live_connections``, and offers no public
+    accessor: read here, never written; "" if a later viser moves it."""
+    connections = getattr(getattr(server, "_websock_server", None), "_live_connections", {})
+    connection = connections.get(client_id)
+    request = getattr(connection, "request", None)
+    path = str(getattr(request, "path", "") or "")
+    return path.partition("?")[2]
+
+
+def png_bytes(image: Any) -> bytes:
+    """An (H, W, 3 or 4) uint8 image as PNG."""
+    out = io.BytesIO()
+    imsave(out, image, format="png")
+    return out.getvalue()
+
+
+class Sharing:
+    """The "Share and export" folder: the link, Download CSV, Screenshot. ``settings()``
+    returns the simulation's current settings; ``post`` queues an event for it."""
+
+    def __init__(self, gui: viser.GuiApi, record: RunRecord, *,
+                 settings: Callable[[], Settings], post: Callable[[SetValue], None],
+                 on_error: Callable[[str], None], order: float | None = None) -> None:
+        self.record = record
+        self.settings = settings
+        self.post = post
+        self.on_error = on_error
+        self.page_url = "http://127.0.0.1:8080"
+        self.shown_settings: Settings | None = None
+        self.downloads = 0
+        self.folder = gui.add_folder("Share and export", order=order, expand_by_default=False)
+        with self.folder:
+            self.link = gui.add_text("Link", "", hint="copy this link to reopen this set-up")
+            self.csv_button = gui.add_button("Download CSV")
+            self.screenshot_button = gui.add_button("Screenshot")
+        self.csv_button.on_click(lambda event: self.send_csv(event.client))
+        self.screenshot_button.on_click(lambda event: self.send_screenshot(event.client))
+        self.link.on_update(lambda _: self._link_edited())
+
+    def open(self, page_url: str, query: str) -> None:
+        """The page's address (for the link) and the tab's own settings query to apply."""
+        self.page_url = page_url
+        if query:
+            self.apply_query(query)
+
+    def apply_query(self, query: str) -> bool:
+        """Post the query's settings (False and the error said if any is refused)."""
+        try:
+            events = settings_events(query, self.settings())
+        except ModelError as error:
+            self.on_error(str(error))
+            return False
+        for event in events:
+            self.post(event)
+        return True
+
+    def _link_edited(self) -> None:
+        """A link pasted into the field: apply its settings if it is not the one shown."""
+        value = self.link.value
+        if self.shown_settings is not None and value == share_link(self.page_url,
+                                                                   self.shown_settings):
+            return
+        self.apply_query(link_query(value))
+
+    def frame(self, settings: Settings) -> None:
+        """Keep the link up to date (on viser's event loop; sent only when it changes)."""
+        if settings is not self.shown_settings:
+            self.shown_settings = settings
+            link = share_link(self.page_url, settings)
+            if self.link.value != link:
+                self.link.value = link
+
+    def send_csv(self, client: viser.ClientHandle | None) -> bool:
+        """Send the run's CSV to the tab that asked."""
+        if client is None:
+            return False
+        client.send_file_download("workbench_run.csv", self.record.to_csv(),
+                                  save_immediately=True)
+        self.downloads += 1
+        return True
+
+    def send_screenshot(self, client: viser.ClientHandle | None) -> bool:
+        """Ask the tab for a render of its 3D view and send it back as a PNG download."""
+        if client is None:
+            return False
+        try:
+            image = client.get_render(*SCREENSHOT_SIZE, transport_format="png", timeout=30.0)
+        except (RuntimeError, TimeoutError) as error:
+            self.on_error(f"screenshot failed: {error}")
+            return False
+        client.send_file_download("workbench_view.png", png_bytes(image),
+                                  save_immediately=True)
+        return True
+
