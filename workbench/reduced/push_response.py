@@ -33,11 +33,14 @@ from .whipple import linear_matrices
 
 @dataclass(frozen=True)
 class PushResponse:
-    """Roll and steer (rad, benchmark signs: positive roll to the right) at ``times`` (s)."""
+    """Roll and steer (rad, benchmark signs: positive roll to the right) and their rates
+    (rad/s) at ``times`` (s)."""
 
     times: NDArray[np.float64]
     roll: NDArray[np.float64]
     steer: NDArray[np.float64]
+    roll_rate: NDArray[np.float64]
+    steer_rate: NDArray[np.float64]
 
     @property
     def peak_roll(self) -> float:
@@ -103,4 +106,5 @@ def push_response(p: BenchmarkParameters, speed: float, force: float, duration: 
             states[k] = expm(augmented * tk)[:4, 4]
         else:
             states[k] = expm(a * (tk - duration)) @ end
-    return PushResponse(times=t, roll=states[:, 0], steer=states[:, 1])
+    return PushResponse(times=t, roll=states[:, 0], steer=states[:, 1],
+                        roll_rate=states[:, 2], steer_rate=states[:, 3])
