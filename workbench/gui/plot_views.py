@@ -48,8 +48,9 @@ class PlotViews:
         self.notes: dict[str, Any] = {}
         roll = plots["roll_steer"].handle
         self.fixed_scale = gui.add_checkbox(
-            f"Fixed roll scale (+-{FIXED_ROLL_RANGE_DEG:g} deg)", False,
-            order=roll.order - 0.5, hint="off: the plot rescales to fit the data")
+            "Fixed roll scale", False, order=roll.order - 0.5,
+            hint=f"on: roll and steer from -{FIXED_ROLL_RANGE_DEG:g} to "
+                 f"+{FIXED_ROLL_RANGE_DEG:g} deg; off: the plot rescales to fit the data")
         self.fixed_scale.on_update(lambda _: self.set_fixed_scale(self.fixed_scale.value))
         for name, plot in plots.items():
             after = getattr(plot, "summary", plot.handle)  # below the eigen plot's summary

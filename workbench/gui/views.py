@@ -25,7 +25,14 @@ if TYPE_CHECKING:
     from .session import Session
 
 MAIN_PANEL_WIDTH = 400
-"""Pixels: wide enough that "Slow motion (x0.25)" and "Wind speed (m/s)" fit on one line."""
+"""Pixels of the main panel: room for the wider label column of ``LABEL_STYLE``."""
+
+LABEL_STYLE = ("<style>label wbr { display: none; } "
+               "div:has(> p > label[for]) { width: 9em !important; }</style>")
+"""viser 1.1.1 gives every input's label a 7.25 em column (less in folders) and may break it
+after any "/" or "." (a ``<wbr>``), so "Wind speed (m/s)" wrapped as "(m/" + "s)" and
+"Slow motion (x0.25)" as "(x0." + "25)". This page style removes those break points and
+widens the column to 9 em, which fits every label on one line (the browser test measures it)."""
 
 
 def geometry_key(model: Model) -> tuple[float, ...]:
@@ -43,6 +50,7 @@ class Views:
         self.session = session
         self.record = RunRecord()
         gui.main_panel.set_width(MAIN_PANEL_WIDTH)
+        self.label_style = gui.add_html(LABEL_STYLE)
         self.push = PushView(gui, scene, controls, write=session.write, on_error=on_error)
         below = controls.readouts.order
         self.wind = WindView(gui, scene, order=below - 0.3)
