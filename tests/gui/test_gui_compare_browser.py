@@ -91,13 +91,9 @@ def show_tab(page, tab: str, probe: str) -> None:
 
 
 def open_folder(page, folder: str, probe: str) -> None:
-    """Open the collapsed folder ``folder`` (until its button ``probe`` is visible)."""
-    button = page.get_by_role("button", name=probe)
-    deadline = time.monotonic() + 60.0
-    while not button.is_visible():
-        assert time.monotonic() < deadline, f"folder {folder} never showed {probe}"
-        page.get_by_text(folder, exact=True).dispatch_event("click")
-        time.sleep(1.0)
+    """Wait until the button ``probe`` of the (open) folder ``folder`` shows."""
+    page.get_by_text(folder, exact=True).first.wait_for(timeout=OPEN_TIMEOUT_MS)
+    page.get_by_role("button", name=probe).wait_for(state="visible", timeout=OPEN_TIMEOUT_MS)
 
 
 def page_text(page) -> str:
@@ -203,3 +199,13 @@ def test_the_labels_fit_on_one_line(browser, bench, pages):
             return el.getBoundingClientRect().height / parseFloat(style.lineHeight);
         }""", label)
         assert 0 < lines < 1.5, (label, lines)
+
+
+def test_the_screenshot_button_downloads_a_png_of_the_view(browser, bench, pages, tmp_path):
+    page, _ = open_tab(browser, bench)
+    open_folder(page, "Share and export", "Screenshot")
+    with page.expect_download(timeout=90_000) as download:
+        press(page, "Screenshot")
+    path = tmp_path / "view.png"
+    download.value.save_as(path)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -30,8 +30,9 @@ from .simulation import LIMITS, Settings
 SHARED_FIELDS = ("scenario",) + tuple(LIMITS)
 """The settings a link carries, in the order they are applied (the scenario first)."""
 
-SCREENSHOT_SIZE = (720, 1280)
-"""Height and width (px) asked of the browser for a screenshot (it may give less)."""
+SCREENSHOT_MAX = (1080, 1920)
+"""Largest screenshot (height, width in px); otherwise the size of the tab's 3D view (viser
+asks for no more than the browser shows)."""
 
 
 def settings_query(settings: Settings) -> str:
@@ -108,7 +109,7 @@ class Sharing:
         self.page_url = "http://127.0.0.1:8080"
         self.shown_settings: Settings | None = None
         self.downloads = 0
-        self.folder = gui.add_folder("Share and export", order=order, expand_by_default=False)
+        self.folder = gui.add_folder("Share and export", order=order)
         with self.folder:
             self.link = gui.add_text("Link", "", hint="copy this link to reopen this set-up")
             self.csv_button = gui.add_button("Download CSV")
@@ -163,8 +164,10 @@ class Sharing:
         """Ask the tab for a render of its 3D view and send it back as a PNG download."""
         if client is None:
             return False
+        height = min(int(client.camera.image_height), SCREENSHOT_MAX[0])
+        width = min(int(client.camera.image_width), SCREENSHOT_MAX[1])
         try:
-            image = client.get_render(*SCREENSHOT_SIZE, transport_format="png", timeout=30.0)
+            image = client.get_render(height, width, transport_format="png", timeout=60.0)
         except (RuntimeError, TimeoutError) as error:
             self.on_error(f"screenshot failed: {error}")
             return False
