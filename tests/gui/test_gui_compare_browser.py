@@ -79,15 +79,16 @@ def open_tab(browser, bench, url: str | None = None):
     return page, session
 
 
-def show_tab(page, tab: str, probe: str) -> None:
-    """Click the plots panel's tab ``tab`` until the button ``probe`` in it is visible (a
-    click while the page is still building its panel can be lost)."""
-    button = page.get_by_role("button", name=probe)
+def show_tab(page, tab: str, probe: str, role: str = "button") -> None:
+    """Click the plots panel's tab ``tab`` until the element ``probe`` (a button, or another
+    ``role``) in it is visible (a click while the page is still building can be lost)."""
+    button = page.get_by_role(role, name=probe)
     deadline = time.monotonic() + 60.0
     while not button.is_visible():
         assert time.monotonic() < deadline, f"tab {tab} never showed {probe}"
-        page.get_by_role("tab", name=tab).click(force=True)
-        time.sleep(0.5)
+        page.get_by_role("tab", name=tab).click(force=True, no_wait_after=True,
+                                                timeout=OPEN_TIMEOUT_MS)
+        time.sleep(2.0)
 
 
 def open_folder(page, folder: str, probe: str) -> None:
@@ -107,9 +108,12 @@ def test_pin_then_moving_the_trail_shows_both_eigenvalue_curves(browser, bench, 
     press(page, "Pin this design")
     wait_for(lambda: session.views.pin.pinned is not None, timeout=20.0)
     set_slider(page, "Trail (m)", 0.12)
-    page.wait_for_function("document.body.innerText.includes('+0.040')", timeout=30_000)
-    page.get_by_role("tab", name="Plots").click(force=True)
-    page.wait_for_function("document.body.innerText.includes('pinned weave')", timeout=30_000)
+    wait_for(lambda: "+0.040" in session.views.pin.table.content, timeout=60.0)
+    page.wait_for_function("document.body.innerText.includes('+0.040')",
+                           timeout=OPEN_TIMEOUT_MS)
+    show_tab(page, "Plots", "Fixed roll scale", role="checkbox")
+    page.wait_for_function("document.body.innerText.includes('pinned weave')",
+                           timeout=OPEN_TIMEOUT_MS)
     plot = session.eigen_plot
     wait_for(lambda: len(plot.last_sent) == 12 and plot.result is session.eigen_result)
     assert abs(session.eigen_model.benchmark.c - 0.12) < 1e-12
