@@ -13,7 +13,6 @@ from pathlib import Path
 
 import pytest
 from gui_stand_in import LinearStandInPlant
-from test_gui_classroom_browser import press
 from test_gui_browser import (
     CHROMIUM,
     CHROMIUM_ARGS,
@@ -24,6 +23,7 @@ from test_gui_browser import (
     set_slider,
     wait_for,
 )
+from test_gui_classroom_browser import press
 
 from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.run_record import COLUMNS

@@ -21,8 +21,8 @@ from .events import EventQueue
 from .loop import SimulationLoop
 from .loop_writer import LoopWriter
 from .session import TITLE, Session, help_markdown
-from .sharing import handshake_query
 from .sessions import SessionManager, default_max_sessions
+from .sharing import handshake_query
 from .simulation import (
     LAUNCH_ROLL_RATE,
     SELF_STABILITY,

@@ -8,7 +8,7 @@ from __future__ import annotations
 from typing import Any
 
 import viser
-import viser.uplot as uplot
+from viser import uplot
 
 from .simulation import TIME_TRIAL, TYRE_SCENARIOS
 

@@ -10,8 +10,9 @@ newton (between ``ARROW_MIN`` and ``ARROW_MAX``).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import viser
@@ -38,7 +39,7 @@ class PushSize:
     duration: float
 
     @classmethod
-    def checked(cls, force: Any, duration: Any) -> "PushSize":
+    def checked(cls, force: Any, duration: Any) -> PushSize:
         """ModelError naming the field unless both are finite and inside their ranges."""
         values = []
         for name, value, (low, high) in (("push_force", force, PUSH_FORCE_RANGE),

@@ -16,7 +16,8 @@ query, ``?trail=0.1&head_angle_deg=72&...``, is what ``settings_query`` writes.
 from __future__ import annotations
 
 import io
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 from urllib.parse import parse_qsl, quote, urlencode, urlsplit
 
 import viser

@@ -7,7 +7,8 @@ there) and each drawn frame (on viser's event loop, inside ``atomic``).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Callable
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -44,7 +45,7 @@ def geometry_key(model: Model) -> tuple[float, ...]:
 class Views:
     """The additions of one session (see the module docstring)."""
 
-    def __init__(self, session: "Session", *, on_error: Callable[[str], None]) -> None:
+    def __init__(self, session: Session, *, on_error: Callable[[str], None]) -> None:
         gui, scene = session.target.gui, session.target.scene
         controls = session.controls
         self.session = session
