@@ -149,6 +149,7 @@ class EigenPlot:
         self.tyre: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self.last_sent: tuple[np.ndarray, ...] = ()
         self.speed = 0.0
+        self.pinned: EigenResult | None = None
         lines = tuple(uplot.Series(label=label, stroke=colour, width=2)
                       for label, colour in zip(self.LABELS[:4], SERIES_COLOURS))
         markers = tuple(
@@ -157,10 +158,10 @@ class EigenPlot:
             for label, colour in zip(self.LABELS[4:7], ("#000000", "#8c564b", "#e377c2")))
         tyre = tuple(uplot.Series(label=label, stroke=colour, width=2, dash=(6.0, 4.0))
                      for label, colour in zip(self.LABELS[8:], ("#d62728", "#2ca02c")))
+        self.series = (uplot.Series(label="v (m/s)"),) + lines + markers \
+            + (band_series(self.LABELS[7]),) + tyre
         self.handle = gui.add_uplot(
-            data=tuple(np.zeros(2) for _ in range(len(self.LABELS) + 1)),
-            series=(uplot.Series(label="v (m/s)"),) + lines + markers
-            + (band_series(self.LABELS[7]),) + tyre,
+            data=tuple(np.zeros(2) for _ in range(len(self.series))), series=self.series,
             title="Eigenvalues: real parts (growth rate) against speed",
             scales={"x": uplot.Scale(time=False, auto=True),
                     "y": uplot.Scale(auto=False, range=Y_RANGE)},
@@ -174,7 +175,7 @@ class EigenPlot:
         the speed grid; markers are NaN away from their own speed, the band NaN outside."""
         result = self.result
         if result is None:
-            return tuple(np.zeros(2) for _ in range(len(self.LABELS) + 1))
+            return tuple(np.zeros(2) for _ in range(len(self.handle.series)))
         marks = [result.weave_speed, result.capsize_speed, self.speed]
         extra = [v for v in marks if v is not None and math.isfinite(v)]
         speeds, band = band_column(np.unique(np.concatenate([result.speeds, extra])),
@@ -193,7 +194,21 @@ class EigenPlot:
             inside = (speeds >= tyre_speeds[0]) & (speeds <= tyre_speeds[-1])
             for column, values in zip(tyre, (weave, capsize)):
                 column[inside] = np.interp(speeds[inside], tyre_speeds, values)
-        return (speeds, *lines, *markers, band, *tyre)
+        pinned = [] if self.pinned is None else [
+            np.interp(speeds, self.pinned.speeds, self.pinned.eigenvalues.real[:, k])
+            for k in range(4)]
+        return (speeds, *lines, *markers, band, *tyre, *pinned)
+
+    def set_pinned(self, result: EigenResult | None) -> None:
+        """Add a pinned design's four real-part curves, dashed and lighter, as extra series
+        after the tyre plant's (``workbench.gui.pin``); None removes them."""
+        self.pinned = result
+        extra = () if result is None else tuple(
+            uplot.Series(label=f"pinned {label}", stroke=colour, width=1.5, dash=(6.0, 4.0),
+                         alpha=0.55)
+            for label, colour in zip(self.LABELS[:4], SERIES_COLOURS))
+        self.handle.series = self.series + extra
+        self.flush()
 
     def set_result(self, result: EigenResult) -> None:
         """Show a new eigenvalue sweep (the tyre plant's curves go until ``set_tyre``)."""

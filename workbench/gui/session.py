@@ -32,10 +32,12 @@ from .loop import LoopStats, SimulationLoop
 from .loop_writer import LoopWriter
 from .mode_animation import ModeAnimation
 from .pacing_panel import PacingControls, WPrimePlot
+from .plot_views import PlotViews
 from .plots import EigenPlot, TimeSeriesPlot
 from .scene import Scene
 from .simulation import SCENARIOS, TIME_TRIAL, TYRE_SCENARIOS, Simulation, Snapshot, \
     format_duration
+from .views import Views
 
 TITLE = "Cycling dynamics workbench"
 
@@ -112,6 +114,8 @@ class Session:
                 ("speed (km/h)", "power (W / 10)", "cadence (rpm)"), window=1e6,
                 x_label="distance (m)", min_step=COURSE_PLOT_STEP)
             self.wprime_plot = WPrimePlot(gui)
+            self.plot_views = PlotViews(gui, {name: getattr(self, name) for name in (
+                "roll_steer", "eigen_plot", "forces_plot", "camber_plot", "course_plot")})
         with self.plots_panel.add_tab("Lessons"):
             self.lessons = LessonsTab(gui, events=self.events, write=write,
                                       show_model=self.show_linear_model)
@@ -127,6 +131,7 @@ class Session:
         self.loop = SimulationLoop(simulation, self.events, publish=self._publish,
                                    on_error=self._show_error, publish_rate=publish_rate,
                                    speed_factor=speed_factor, paused=paused)
+        self.views = Views(self, on_error=self._show_error)
         self._draw_model(simulation.model)
         self._model_changed(simulation.model)
 
@@ -164,6 +169,7 @@ class Session:
 
     def _eigen_ready(self, model: Model, result: EigenResult) -> None:
         self.eigen_result, self.eigen_model = result, model
+        self.views.eigen_ready(model)
         self.write(lambda: self._draw_eigenvalues(result))
 
     def _draw_eigenvalues(self, result: EigenResult) -> None:
@@ -228,6 +234,9 @@ class Session:
                                             self.simulation.live_fields)
                 self.pacing.show(self.simulation)
             self.scene.update(snapshot)
+            self.views.frame(snapshot)
+            self.plot_views.frame(self.simulation.settings.scenario,
+                                  self.simulation.course is not None)
             self.roll_steer.append(snapshot.time, (math.degrees(snapshot.roll),
                                                    math.degrees(snapshot.steer)))
             self.forces_plot.append(snapshot.time, snapshot.lateral_force)
