@@ -20,7 +20,8 @@ course, the follower's designs for the speeds and leans of the ride) is not time
 figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared machine).
 Prints microseconds per step, each as a ratio to the bare step, and how much faster than real
 time each runs; ``--loads`` adds where a bends step's time goes (each load's ``apply`` and
-the plant's own step and status check, timed around the calls).
+the plant's own step and status check, timed around the calls, and the part of the loads'
+time spent in the plant's ``apply_body_force``).
 """
 
 from __future__ import annotations
@@ -156,11 +157,23 @@ def load_breakdown(seconds: float) -> Counter:
             spent[self.name] += clock() - start
 
     plant.loads = [Timed(load) for load in plant.loads]
+    apply_body_force = plant.apply_body_force
+    inside = Counter()
+
+    def timed_body_force(*args) -> None:
+        start = clock()
+        apply_body_force(*args)
+        inside["apply_body_force"] += clock() - start
+
+    # The plant's own share of the loads' time: its apply_body_force, called by the tyre
+    # load (four a step) and drag (one); timed around the calls, not subtracted.
+    plant.apply_body_force = timed_body_force
     steps = round(seconds / COURSE_DT)
     start = clock()
     plant.step(steps)
     total = clock() - start
     spent["plant (step, contacts, status)"] = total - sum(spent.values())
+    spent["  of the loads: apply_body_force"] = inside["apply_body_force"]
     return Counter({name: value / steps * 1e6 for name, value in spent.items()})
 
 
@@ -197,8 +210,11 @@ def main() -> None:
     print(line("jointed rider pedalling, rolling", rider, bare_rider, JOINTED_DT))
     if args.loads:
         print("a bends step, by load (us):")
-        for name, us in load_breakdown(args.seconds).most_common():
+        breakdown = load_breakdown(args.seconds)
+        inside = breakdown.pop("  of the loads: apply_body_force")
+        for name, us in breakdown.most_common():
             print(f"  {name:32s} {us:8.1f}")
+        print(f"  {'(of the loads: apply_body_force)':32s} {inside:8.1f}")
 
 
 if __name__ == "__main__":

@@ -169,6 +169,18 @@ class AerodynamicLoad:
         self.power = 0.0
         self.apparent_speed = 0.0
         self._previous: list[float] | None = None
+        self._steady: tuple[Wind, list[float]] | None = None
+
+    def _wind_now(self, time: float) -> list[float]:
+        """The wind velocity (world axes, floats) at ``time`` and the load's distance; a
+        constant wind's vector is worked out once (per ``wind`` object)."""
+        wind = self.wind
+        steady = wind.kind == "constant" or len(wind.points) == 1
+        if not steady:
+            return wind.vector(time, self.distance).tolist()
+        if self._steady is None or self._steady[0] is not wind:
+            self._steady = (wind, wind.vector(time, self.distance).tolist())
+        return self._steady[1]
 
     def _rear_frame_body(self, plant) -> str:
         for rigid_body in model_bodies(plant.model):
@@ -191,7 +203,7 @@ class AerodynamicLoad:
         arm = [p - o for p, o in zip(point, origin)]
         velocity = [v + w for v, w in zip(node.getLinearVelocity().tolist(),
                                           _cross(omega, arm))]
-        wind = self.wind.vector(plant.time, self.distance).tolist()
+        wind = self._wind_now(plant.time)
         # drag_force and drag_power in Python floats (numpy costs microseconds a call on
         # 3-vectors): F = -1/2 rho CdA |V_a| V_a, P = F . v.
         apparent = [v - w for v, w in zip(velocity, wind)]

@@ -4,6 +4,7 @@ followers of ``workbench.control.controllers`` and ``workbench.control.turn_foll
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -76,6 +77,9 @@ class Track:
         self._xs, self._ys = self.x.tolist(), self.y.tolist()
         self._segments = self.segment.tolist()
         self._length2 = self.segment_length2.tolist()
+        self._distances = self.distance.tolist()
+        self._headings = self.heading.tolist()
+        self._curvatures = self.curvature.tolist()
         self._folds = _folds(self.x, self.y, self.segment_length2)
 
     def _local(self, x: float, y: float) -> tuple[int, float, float, float] | None:
@@ -128,11 +132,11 @@ class Track:
             self._last = i
             seg_x, seg_y = self._segments[i]
             lateral = (seg_x * rel_y - seg_y * rel_x) / math.sqrt(self._length2[i])
-            distance = float(self.distance[i] + fraction * (self.distance[i + 1]
-                                                            - self.distance[i]))
-            return TrackPoint(distance=distance, lateral_offset=float(lateral),
-                              heading=float(np.interp(distance, self.distance, self.heading)),
-                              curvature=self.curvature_at(distance))
+            distances = self._distances
+            distance = distances[i] + fraction * (distances[i + 1] - distances[i])
+            return TrackPoint(distance=distance, lateral_offset=lateral,
+                              heading=interp_floats(distances, self._headings, distance),
+                              curvature=interp_floats(distances, self._curvatures, distance))
         n = self.segment.shape[0]
         lo, hi = max(self._last - 20, 0), min(self._last + 40, n)
         for start, stop in ((lo, hi), (0, n)):
@@ -155,12 +159,31 @@ class Track:
         distance = float(self.distance[i] + fraction * (self.distance[i + 1]
                                                         - self.distance[i]))
         return TrackPoint(distance=distance, lateral_offset=float(lateral),
-                          heading=float(np.interp(distance, self.distance, self.heading)),
+                          heading=interp_floats(self._distances, self._headings, distance),
                           curvature=self.curvature_at(distance))
 
     def curvature_at(self, distance: float) -> float:
         """Path curvature (1/m, positive turning left) at a distance, held beyond the ends."""
-        return float(np.interp(distance, self.distance, self.curvature))
+        return interp_floats(self._distances, self._curvatures, float(distance))
+
+
+def interp_floats(xp: list[float], fp: list[float], x: float) -> float:
+    """``numpy.interp(x, xp, fp)`` for one x, in Python floats with numpy's own arithmetic
+    (the same bits, at a fraction of its per-call cost): fp held beyond the ends, else
+    with xp[j] <= x < xp[j + 1] the value fp[j] + slope (x - xp[j]), slope =
+    (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]) (numpy's ``compiled_interp``), fp[j] where x
+    is a node."""
+    if x >= xp[-1]:
+        return fp[-1]
+    if x <= xp[0]:
+        return fp[0]
+    if x != x:
+        return x
+    j = bisect.bisect_right(xp, x) - 1
+    if x == xp[j]:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    return slope * (x - xp[j]) + fp[j]
 
 
 LOCAL_REACH = 6

@@ -148,6 +148,8 @@ class TurnFollower:
         self.gravity = float(model.benchmark.g)
         self.integral = 0.0
         self.last = None
+        self._blends: dict[tuple[int, ...], tuple[NDArray[np.float64], list[float],
+                                                  list[TurnDesign]]] = {}
         self._speed_nodes = tuple(self.speeds.tolist())
         self._acceleration_nodes = tuple(self.accelerations.tolist())
         self._q = self._state_weights()
@@ -262,35 +264,60 @@ class TurnFollower:
         return sum(self.design(i, j) is not None for i in range(i_lo, i_hi + 1)
                    for j in range(j_lo, j_hi + 1))
 
+    def _blend(self, parts: list[tuple[float, TurnDesign]]
+               ) -> tuple[NDArray[np.float64], list[float]]:
+        """The designs of ``parts`` stacked for one product a step: row d is
+        h_d = (K_d, P_d) over z = (x, w) (state and previewed curvature), with the constant
+        c_d = T*_d + K_d x*_d + kappa_d sum(P_d), so that the node's torque
+        T*_d - K_d (x - x*_d) - P_d (w - kappa_d) is c_d - h_d z. Kept per set of designs
+        (the bracket changes only when the ride crosses a node)."""
+        key = tuple(id(design) for _, design in parts)
+        entry = self._blends.get(key)
+        if entry is None:
+            designs = [design for _, design in parts]
+            stack = np.array([np.concatenate([d.gain, d.preview]) for d in designs])
+            constants = [d.torque + float(d.gain @ d.trim)
+                         + d.turn.curvature * float(np.sum(d.preview)) for d in designs]
+            entry = self._blends[key] = (stack, constants, designs)
+        return entry[0], entry[1]
+
     def apply(self, plant: Any) -> None:
-        """Apply the steer torque for the coming step from the plant's state and the path."""
-        position = np.asarray(plant.position, dtype=float).tolist()
-        point = self.track.project(position[0], position[1])
+        """Apply the steer torque for the coming step from the plant's state and the path.
+
+        T = sum_d w_d (T*_d - K_d (x - x*_d) - P_d (w - kappa_d)) over the scheduled designs d
+        with their bilinear weights w_d (``scheduled``), evaluated as sum_d w_d (c_d - h_d z)
+        with one stacked product (``_blend``): the same sum regrouped, so the torque moves
+        by rounding only (about 1e-15 relative)."""
+        x, y = np.asarray(plant.position, dtype=float).tolist()[:2]
+        point = self.track.project(x, y)
         self.last = point
         self.integral = min(max(self.integral + point.lateral_offset * plant.dt,
                                 -self.integral_limit), self.integral_limit)
+        states = self.tyre_load.states
         lags = []
         for wheel in self.linearisation.lin.lagged:
-            state = self.tyre_load.states[wheel]
+            state = states[wheel]
             lags += [state.slip_force, state.slip_aligning_moment]
-        x, y = position[0], position[1]
-        slope_x, slope_y = plant.road.slope(x, y)
+        road = plant.road
+        slope_x, slope_y = road.slope(x, y)
         yaw = plant.yaw
+        skeleton = plant.skeleton
         reduced, yaw = self.linearisation.reduced_state(
-            plant.skeleton.getPositions(), plant.skeleton.getVelocities(), np.array(lags),
-            plant.dof, ground_height=plant.road.height(x, y),
+            skeleton.getPositions(), skeleton.getVelocities(), lags, plant.dof,
+            ground_height=road.height(x, y),
             road_grade=slope_x * math.cos(yaw) + slope_y * math.sin(yaw))
         speed = plant.speed
-        curvature = self.track.curvature_at(point.distance)
         ahead = np.interp(point.distance + speed * self.preview_times, self.track.distance,
                           self.track.curvature)
-        extended = np.concatenate([reduced, [wrap_angle(yaw - point.heading),
-                                             point.lateral_offset, self.integral]])
+        parts = self.scheduled(speed, point.curvature)
+        stack, constants = self._blend(parts)
+        responses = (stack @ np.concatenate(
+            (reduced, (wrap_angle(yaw - point.heading), point.lateral_offset, self.integral),
+             ahead))).tolist()
         torque = 0.0
         roll_reference = 0.0
-        for weight, design in self.scheduled(speed, curvature):
-            torque += weight * (design.torque - float(design.gain @ (extended - design.trim))
-                                - float(design.preview @ (ahead - design.turn.curvature)))
+        for (weight, design), constant, response in zip(parts, constants, responses):
+            torque += weight * (constant - response)
             roll_reference += weight * design.turn.roll
         self.balance.roll_reference = roll_reference
         self.balance.last_torque = torque

@@ -24,7 +24,7 @@ lateral slip velocity, and per step the power of all tyre forces on the wheels
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Sequence
 
 from ..components.tyre import (
     TyreForces,
@@ -39,13 +39,13 @@ COUPLE_ARM = 0.1
 same moment; 0.1 m keeps the forces of the order of the moment)."""
 
 
-def _dot(a: list[float], b: list[float]) -> float:
+def _dot(a: Sequence[float], b: Sequence[float]) -> float:
     """a . b of two 3-vectors as Python floats (numpy costs microseconds a call on 3
     elements; its OpenBLAS dot fuses multiply-adds, so the two differ in the last bit)."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def _cross(a: list[float], b: list[float]) -> list[float]:
+def _cross(a: Sequence[float], b: Sequence[float]) -> list[float]:
     """a x b of two 3-vectors as Python floats."""
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
@@ -175,36 +175,51 @@ class TyreContactLoad:
         rolling_power = slip_power = vertical_power = 0.0
         spin_mass = self._spin_masses(plant)
         static_load = self.static_loads(plant)
+        radii = plant.wheel_radius
         for contact in plant.wheel_contacts():
             wheel = contact.wheel
-            inputs, velocity, forward, lateral, normal = self._kinematics(plant, contact)
-            forces = tyre_forces(self.parameters[wheel], self.states[wheel], dt=dt,
+            radius = radii[wheel]
+            vx, vy, vz = contact.contact_velocity.tolist()
+            f0, f1, f2 = contact.forward.tolist()
+            l0, l1, l2 = contact.lateral.tolist()
+            n0, n1, n2 = contact.normal.tolist()
+            slip_forward = vx * f0 + vy * f1 + vz * f2
+            travel = contact.spin_rate * radius + slip_forward
+            v_lateral = vx * l0 + vy * l1 + vz * l2
+            normal_velocity = vx * n0 + vy * n1 + vz * n2
+            forces = tyre_forces(self.parameters[wheel], self.states[wheel],
+                                 v_forward=travel, v_lateral=v_lateral,
+                                 slip_velocity_forward=slip_forward, camber=contact.camber,
+                                 penetration=contact.penetration,
+                                 penetration_rate=-normal_velocity, wheel_radius=radius,
+                                 spin_sign=math.tanh(travel / 0.1), dt=dt,
                                  slip_mass=spin_mass[wheel],
                                  spin_torque=plant.wheel_spin_torque(wheel),
-                                 static_load=static_load[wheel], **inputs)
+                                 static_load=static_load[wheel])
             self.forces[wheel] = forces
-            normal_velocity = -inputs["penetration_rate"]
-            self.lateral_slip_velocity[wheel] = inputs["v_lateral"]
+            self.lateral_slip_velocity[wheel] = v_lateral
             fz = forces.vertical_force
             if fz <= 0.0:
                 continue
             fx, fy = forces.longitudinal_force, forces.lateral_force
             a_f, a_l = forces.application_forward, forces.application_lateral
-            force = [fx * f + fy * l + fz * n for f, l, n in zip(forward, lateral, normal)]
-            offset = [a_f * f + a_l * l for f, l in zip(forward, lateral)]
-            point = [c + o for c, o in zip(contact.point.tolist(), offset)]
+            force = (fx * f0 + fy * l0 + fz * n0, fx * f1 + fy * l1 + fz * n1,
+                     fx * f2 + fy * l2 + fz * n2)
+            offset = (a_f * f0 + a_l * l0, a_f * f1 + a_l * l1, a_f * f2 + a_l * l2)
+            c0, c1, c2 = contact.point.tolist()
+            point = [c0 + offset[0], c1 + offset[1], c2 + offset[2]]
             # Aligning moment M_z n as a couple: +c at point + arm forward, -c at point, with
             # arm forward x c = M_z n for c = (M_z / arm) lateral.
             scale = forces.aligning_moment / COUPLE_ARM
-            couple = [scale * l for l in lateral]
-            arm = [COUPLE_ARM * f for f in forward]
-            arm_point = [p + a for p, a in zip(point, arm)]
-            plant.apply_body_force(contact.body, [f - c for f, c in zip(force, couple)],
-                                   point)
-            plant.apply_body_force(contact.body, couple, arm_point)
+            couple = [scale * l0, scale * l1, scale * l2]
+            arm = [COUPLE_ARM * f0, COUPLE_ARM * f1, COUPLE_ARM * f2]
+            plant.apply_body_force(contact.body, [force[0] - couple[0], force[1] - couple[1],
+                                                  force[2] - couple[2]], point)
+            plant.apply_body_force(contact.body, couple,
+                                   [point[0] + arm[0], point[1] + arm[1], point[2] + arm[2]])
             omega = contact.angular_velocity.tolist()
             rolling = _dot(force, _cross(omega, offset))
-            slip = _dot(force, velocity) - fz * normal_velocity
+            slip = (force[0] * vx + force[1] * vy + force[2] * vz) - fz * normal_velocity
             vertical = fz * normal_velocity
             couple_power = _dot(couple, _cross(omega, arm))
             rolling_power += rolling
