@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from ..course.course import densified, line_smoothing, smoothed_line
+from .track_search import nearest_segment
 
 
 @dataclass
@@ -73,8 +74,9 @@ class Track:
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.length = float(self.distance[-1])
         self._last = 0
-        # The same numbers as Python floats for the local search (see ``project``).
-        self._xs, self._ys = self.x.tolist(), self.y.tolist()
+        # The local search's arrays (see ``project``) and the interpolation's as floats.
+        self._segment_x = np.ascontiguousarray(self.segment[:, 0])
+        self._segment_y = np.ascontiguousarray(self.segment[:, 1])
         self._segments = self.segment.tolist()
         self._length2 = self.segment_length2.tolist()
         self._distances = self.distance.tolist()
@@ -84,8 +86,8 @@ class Track:
 
     def _local(self, x: float, y: float) -> tuple[int, float, float, float] | None:
         """The nearest segment among those within ``LOCAL_REACH`` + ``LOCAL_SPAN`` of the
-        last answer, in Python floats with the window search's arithmetic, or None where the
-        window search must decide.
+        last answer, with the window search's arithmetic (compiled: ``track_search``), or
+        None where the window search must decide.
 
         The first smallest distance of the span is the window's answer whenever it lies at
         least ``LOCAL_REACH`` segments inside the span, the point is within
@@ -99,21 +101,10 @@ class Track:
         lo, hi = max(self._last - 20, 0), min(self._last + 40, n)
         first = max(self._last - LOCAL_REACH - LOCAL_SPAN, lo)
         last = min(self._last + LOCAL_REACH + LOCAL_SPAN, hi - 1)
-        xs, ys, segments, length2 = self._xs, self._ys, self._segments, self._length2
-        best = math.inf
-        found = (0, 0.0, 0.0, 0.0)
-        for i in range(first, last + 1):
-            rel_x = x - xs[i]
-            rel_y = y - ys[i]
-            seg_x, seg_y = segments[i]
-            t = min(max((rel_x * seg_x + rel_y * seg_y) / length2[i], 0.0), 1.0)
-            gap_x = rel_x - t * seg_x
-            gap_y = rel_y - t * seg_y
-            d2 = gap_x * gap_x + gap_y * gap_y
-            if d2 < best:
-                best = d2
-                found = (i, t, rel_x, rel_y)
-        k = found[0]
+        best, k, t, rel_x, rel_y = nearest_segment(
+            x, y, self.x, self.y, self._segment_x, self._segment_y, self.segment_length2,
+            first, last)
+        found = (k, t, rel_x, rel_y)
         inside_first = k - first >= LOCAL_REACH or first == 0
         inside_last = last - k >= LOCAL_REACH or last == n - 1
         if not (inside_first and inside_last) or best > LOCAL_DISTANCE_M**2:
@@ -124,7 +115,7 @@ class Track:
 
     def project(self, x: float, y: float) -> TrackPoint:
         """Nearest point of the polyline to (x, y), searching near the last answer first
-        (the same answer, to the bit, by a local search in Python floats where that is
+        (the same answer, to the bit, by a compiled local search where that is
         exact: see ``_local``)."""
         local = self._local(x, y)
         if local is not None:
