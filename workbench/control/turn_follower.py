@@ -47,6 +47,7 @@ from scipy.linalg import expm, solve_continuous_are
 from ..core.errors import ModelError
 from ..linearisation.steady_turn import SteadyTurn, TurnLinearisation
 from .controllers import BalanceController, Track, wrap_angle
+from .turn_blend import blend_responses
 
 TURN_SPEEDS = (2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0, 25.0)
 """Speed nodes (m/s) of the schedule; beyond its ends the end designs hold."""
@@ -286,8 +287,9 @@ class TurnFollower:
 
         T = sum_d w_d (T*_d - K_d (x - x*_d) - P_d (w - kappa_d)) over the scheduled designs d
         with their bilinear weights w_d (``scheduled``), evaluated as sum_d w_d (c_d - h_d z)
-        with one stacked product (``_blend``): the same sum regrouped, so the torque moves
-        by rounding only (about 1e-15 relative)."""
+        with the designs stacked (``_blend``) and the previewed curvature and products in one
+        compiled call (``turn_blend``): the same sum regrouped, so the torque moves by
+        rounding only (about 1e-15 relative)."""
         x, y = np.asarray(plant.position, dtype=float).tolist()[:2]
         point = self.track.project(x, y)
         self.last = point
@@ -307,13 +309,13 @@ class TurnFollower:
             ground_height=road.height(x, y),
             road_grade=slope_x * math.cos(yaw) + slope_y * math.sin(yaw))
         speed = plant.speed
-        ahead = np.interp(point.distance + speed * self.preview_times, self.track.distance,
-                          self.track.curvature)
         parts = self.scheduled(speed, point.curvature)
         stack, constants = self._blend(parts)
-        responses = (stack @ np.concatenate(
-            (reduced, (wrap_angle(yaw - point.heading), point.lateral_offset, self.integral),
-             ahead))).tolist()
+        track = self.track
+        responses = blend_responses(
+            stack, reduced, wrap_angle(yaw - point.heading), point.lateral_offset,
+            self.integral, point.distance, speed, self.preview_times, track.distance,
+            track.curvature).tolist()
         torque = 0.0
         roll_reference = 0.0
         for (weight, design), constant, response in zip(parts, constants, responses):
