@@ -168,7 +168,7 @@ def interp_floats(xp: list[float], fp: list[float], x: float) -> float:
         return fp[-1]
     if x <= xp[0]:
         return fp[0]
-    if x != x:
+    if math.isnan(x):
         return x
     j = bisect.bisect_right(xp, x) - 1
     if x == xp[j]:

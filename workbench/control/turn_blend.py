@@ -8,6 +8,8 @@ arithmetic: with s_j <= s < s_(j+1), kappa_j + slope (s - s_j))."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
@@ -23,7 +25,7 @@ def _interp(xp: NDArray[np.float64], fp: NDArray[np.float64], x: float, start: i
         return fp[n - 1], start
     if x <= xp[0]:
         return fp[0], start
-    if not x == x:
+    if math.isnan(x):
         return x, start
     j = start
     if xp[j] > x:

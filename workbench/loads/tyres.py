@@ -24,7 +24,8 @@ lateral slip velocity, and per step the power of all tyre forces on the wheels
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 from ..components.tyre import (
     TyreForces,
