@@ -129,10 +129,10 @@ def test_pinning_keeps_the_pinned_curves_and_a_table_of_the_differences(presente
              math.isclose(session.eigen_model.benchmark.c, 0.12) and
              "0.120" in session.views.pin.table.content)
     plot = session.eigen_plot
-    wait_for(lambda: len(plot.handle.series) == 12 and len(plot.last_sent) == 12 and
+    wait_for(lambda: len(plot.handle.series) == 15 and len(plot.last_sent) == 15 and
              plot.result is session.eigen_result)
     assert [tuple(s["dash"]) for s in plot.handle.series[-4:]] == [(6.0, 4.0)] * 4
-    speeds, current, pinned_weave = plot.last_sent[0], plot.last_sent[1], plot.last_sent[8]
+    speeds, current, pinned_weave = plot.last_sent[0], plot.last_sent[1], plot.last_sent[11]
     assert pinned_weave == pytest.approx(np.interp(speeds, pinned.speeds,
                                                    pinned.eigenvalues.real[:, 0]))
     assert np.max(np.abs(current - pinned_weave)) > 0.1  # two different designs shown
@@ -141,7 +141,7 @@ def test_pinning_keeps_the_pinned_curves_and_a_table_of_the_differences(presente
     assert "| Weave speed (m/s) | 4.29 |" in table
     assert session.views.pin.ghost is not None
     session.views.pin.unpin()
-    wait_for(lambda: len(plot.handle.series) == 8 and session.views.pin.ghost is None)
+    wait_for(lambda: len(plot.handle.series) == len(plot.series) and session.views.pin.ghost is None)
     assert "Pin this design" in session.views.pin.table.content
 
 

@@ -115,7 +115,7 @@ def test_pin_then_moving_the_trail_shows_both_eigenvalue_curves(browser, bench, 
     page.wait_for_function("document.body.innerText.includes('pinned weave')",
                            timeout=OPEN_TIMEOUT_MS)
     plot = session.eigen_plot
-    wait_for(lambda: len(plot.last_sent) == 12 and plot.result is session.eigen_result)
+    wait_for(lambda: len(plot.last_sent) == 15 and plot.result is session.eigen_result)
     assert abs(session.eigen_model.benchmark.c - 0.12) < 1e-12
     assert "weave" in page_text(page)
     assert "/world/bicycle/ghost" in page.evaluate(

@@ -16,6 +16,9 @@ and the tyre plant's eigenvalues in the tyre scenarios.
 from __future__ import annotations
 
 import math
+import multiprocessing
+import threading
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import viser
@@ -34,9 +37,27 @@ FREQUENCY_TOP_HZ = 2.0
 """Top of the frequency plot (Hz): the benchmark's weave reaches 1.6 Hz at 10 m/s."""
 
 
+SWEEPS_PER_PROCESS = 4
+"""Tyre sweeps one worker process runs before a fresh one replaces it. Every tyre plant a
+sweep builds leaves memory behind in DART (about 9 MB a sweep, measured by
+``tests/gui/test_gui_session_memory.py``), so the sweeps run in a worker process that is
+recycled, never in the server, whose memory must stay flat as tabs come and go (issue 13)."""
+
+_sweep_lock = threading.Lock()
+_sweep_pool: ProcessPoolExecutor | None = None
+
+
 def tyre_sweep(model: Model) -> TyreStability:
-    """The tyre plant's weave and capsize at ``TYRE_SPEEDS`` beside the knife-edge model's."""
-    return tyre_stability(model, TYRE_SPEEDS)
+    """The tyre plant's weave and capsize at ``TYRE_SPEEDS`` beside the knife-edge model's,
+    computed in the shared sweep process (see ``SWEEPS_PER_PROCESS``)."""
+    global _sweep_pool
+    with _sweep_lock:
+        if _sweep_pool is None:
+            _sweep_pool = ProcessPoolExecutor(
+                1, mp_context=multiprocessing.get_context("spawn"),
+                max_tasks_per_child=SWEEPS_PER_PROCESS)
+        future = _sweep_pool.submit(tyre_stability, model, TYRE_SPEEDS)
+    return future.result()
 
 
 def _speed(v: float | None) -> str:

@@ -9,6 +9,7 @@ contact at the origin, as Meijaard et al. (2007) Fig. 1 draws it.
 
 from __future__ import annotations
 
+import concurrent.futures
 import math
 
 import numpy as np
@@ -23,6 +24,11 @@ from ..model.geometry import Geometry, geometry_from_benchmark
 SIZE_INCHES = (4.2, 2.4)
 DPI = 100
 
+DRAWER = concurrent.futures.ThreadPoolExecutor(1, "side-view")
+"""The one thread every session's side view is drawn on: matplotlib caches its fonts per
+thread (``font_manager._get_font`` keys on the thread id), so drawing on each session's own
+eigen-worker thread kept a new set of fonts for every tab ever opened (about 0.4 MB a tab)."""
+
 
 def geometry_caption(geometry: Geometry) -> str:
     """The values as one markdown line."""
@@ -32,7 +38,12 @@ def geometry_caption(geometry: Geometry) -> str:
 
 
 def side_view(model: Model) -> NDArray[np.uint8]:
-    """The side-view drawing of ``model`` as an RGB image (H, W, 3)."""
+    """The side-view drawing of ``model`` as an RGB image (H, W, 3), drawn on ``DRAWER``."""
+    return DRAWER.submit(draw_side_view, model).result()
+
+
+def draw_side_view(model: Model) -> NDArray[np.uint8]:
+    """The side-view drawing of ``model`` (on the calling thread)."""
     g = geometry_from_benchmark(model.benchmark)
     figure = Figure(figsize=SIZE_INCHES, dpi=DPI)
     canvas = FigureCanvasAgg(figure)
