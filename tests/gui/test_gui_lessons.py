@@ -146,8 +146,17 @@ def test_weave_animation_moves_roll_and_steer_in_the_eigenvector_ratio(bench):
     assert modes.shape.steer_to_roll == pytest.approx(WEAVE_STEER_TO_ROLL, abs=1e-4)
     wait_for(lambda: bench.loop.paused)
     samples = []
-    deadline = time.monotonic() + 3.0  # more than a period of the slowed clip (2 s)
-    while time.monotonic() < deadline:
+    amplitude = math.radians(ROLL_AMPLITUDE_DEG)
+
+    def peaks_seen() -> bool:
+        """At least one period of the slowed clip (2 s) read back, and its peaks among the
+        samples: on a loaded machine a frame can come late and a peak be missed, so the
+        reading goes on (up to 15 s) until the largest roll is the clip's."""
+        roll_peak = np.abs(np.array(samples))[:, 0].max()
+        return len(samples) > 120 and roll_peak >= 0.97 * amplitude
+
+    deadline = time.monotonic() + 15.0
+    while time.monotonic() < deadline and not (samples and peaks_seen()):
         rear, front = scene.body_frames["rear_frame"], scene.body_frames["front_frame"]
         samples.append(roll_steer_of(rotation(rear.wxyz), rotation(front.wxyz), lam))
         time.sleep(1 / 60)
