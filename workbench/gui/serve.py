@@ -79,7 +79,9 @@ def serve(subject: Any = None, *, host: str = DEFAULT_HOST, port: int = 8080,
     ``scenario`` is the workbench's menu entry to start in, ``course`` a course file for its
     time trial (default: the workbench's), ``seconds`` how long to serve with ``block``;
     ``shared`` one simulation for every tab (presenter mode), else one per tab, at most
-    ``max_sessions`` (default from the core count)."""
+    ``max_sessions`` (default from the core count). A plant is one object, the user's own:
+    it is always served in presenter mode, every tab following it."""
+    shared = shared or is_plant(subject)
     options = WorkbenchOptions(host=host, port=port, scenario=scenario, shared=shared,
                                max_sessions=max_sessions)
     if course is not None:
