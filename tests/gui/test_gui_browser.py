@@ -12,49 +12,27 @@ from __future__ import annotations
 import base64
 import os
 import re
-import socket
 import time
 from pathlib import Path
 from urllib.parse import urlparse
 
 import numpy as np
 import pytest
+from chromium import CHROMIUM, CHROMIUM_ARGS, PAGES  # noqa: F401 (also for other files)
+from waiting import free_port, wait_for
 
-from workbench.gui.loop import IDLE_PUBLISH_PERIOD
 from workbench.gui.events import SetValue
+from workbench.gui.loop import IDLE_PUBLISH_PERIOD
 from workbench.gui.simulation import FREE_RIDE, SELF_STABILITY
 
 playwright_api = pytest.importorskip("playwright.sync_api")
 
-CHROMIUM = "/usr/bin/chromium"
 pytestmark = [pytest.mark.browser,
               pytest.mark.skipif(not Path(CHROMIUM).exists(), reason="no /usr/bin/chromium")]
 
-CHROMIUM_ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                 "--disable-background-networking", "--disable-component-update",
-                 "--no-first-run"]
-PAGES: list = []
-"""Pages of the running test (``pages`` fixture closes them)."""
 OPEN_TIMEOUT_MS = 90_000
 """How long a page may take to connect and show its panel."""
 SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "workbench.png"
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-def wait_for(condition, timeout: float = 10.0, interval: float = 0.05):
-    """Poll ``condition()`` until it is truthy; return its value or fail after ``timeout``."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(interval)
-    raise AssertionError(f"condition not met within {timeout} s")
 
 
 @pytest.fixture(scope="module")
@@ -75,26 +53,6 @@ def workbench():
     yield bench
     bench.stop()
     patch.undo()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with playwright_api.sync_playwright() as playwright:
-        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield chromium
-        chromium.close()
-
-
-@pytest.fixture
-def pages(browser):
-    """Pages opened by a test, closed at its end even when it fails (an open page keeps
-    rendering in SwiftShader and starves the next test)."""
-    PAGES.clear()
-    yield PAGES
-    for page in PAGES:
-        if not page.is_closed():
-            page.close()
-    PAGES.clear()
 
 
 def open_page(browser, workbench, requests: list[str] | None = None, *,

@@ -19,12 +19,10 @@ import pytest
 from tab_client import TabClient
 from test_gui_browser import (
     CHROMIUM,
-    CHROMIUM_ARGS,
     OPEN_TIMEOUT_MS,
     PAGES,
     free_port,
     open_page,
-    playwright_api,
     set_slider,
     wait_for,
 )
@@ -42,25 +40,6 @@ TWO_TAB_VIEWPORT = (640, 480)
 
 FRAME_LIMIT = 50 * 1024
 """Largest websocket frame allowed while still (issue 13: frames had grown to 153 KiB)."""
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with playwright_api.sync_playwright() as playwright:
-        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield chromium
-        chromium.close()
-
-
-@pytest.fixture
-def pages():
-    """Pages opened by a test (``open_page`` lists them), closed at its end."""
-    PAGES.clear()
-    yield PAGES
-    for page in PAGES:
-        if not page.is_closed():
-            page.close()
-    PAGES.clear()
 
 
 @pytest.fixture(scope="module")

@@ -7,13 +7,13 @@ websocket handshake) and the run's CSV. The browser sequences are in
 from __future__ import annotations
 
 import math
-import socket
-import time
 
 import numpy as np
 import pytest
 from gui_stand_in import LinearStandInPlant
 from tab_client import TabClient
+from waiting import free_port
+from waiting import wait_for as wait_until
 
 from workbench import load_model
 from workbench.core.errors import ModelError
@@ -31,20 +31,9 @@ from workbench.model.geometry import geometry_from_benchmark
 from workbench.reduced.push_response import push_response
 
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 def wait_for(condition, timeout: float = 20.0, interval: float = 0.05):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(interval)
-    raise AssertionError(f"condition not met within {timeout} s")
+    """``waiting.wait_for`` with this module's longer default timeout."""
+    return wait_until(condition, timeout, interval)
 
 
 @pytest.fixture
@@ -141,7 +130,8 @@ def test_pinning_keeps_the_pinned_curves_and_a_table_of_the_differences(presente
     assert "| Weave speed (m/s) | 4.29 |" in table
     assert session.views.pin.ghost is not None
     session.views.pin.unpin()
-    wait_for(lambda: len(plot.handle.series) == len(plot.series) and session.views.pin.ghost is None)
+    wait_for(lambda: len(plot.handle.series) == len(plot.series)
+             and session.views.pin.ghost is None)
     assert "Pin this design" in session.views.pin.table.content
 
 

@@ -15,11 +15,9 @@ import pytest
 from gui_stand_in import LinearStandInPlant
 from test_gui_browser import (
     CHROMIUM,
-    CHROMIUM_ARGS,
     OPEN_TIMEOUT_MS,
     PAGES,
     free_port,
-    playwright_api,
     set_slider,
     wait_for,
 )
@@ -35,24 +33,6 @@ pytestmark = [pytest.mark.browser,
 
 VIEWPORT = (1100, 700)
 """Wide enough for the plots panel (440 px) and the main panel (400 px) side by side."""
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with playwright_api.sync_playwright() as playwright:
-        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield chromium
-        chromium.close()
-
-
-@pytest.fixture
-def pages():
-    PAGES.clear()
-    yield PAGES
-    for page in PAGES:
-        if not page.is_closed():
-            page.close()
-    PAGES.clear()
 
 
 @pytest.fixture(scope="module")

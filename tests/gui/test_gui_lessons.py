@@ -8,12 +8,13 @@ what the page shows is read from the server's GUI and scene handles."""
 from __future__ import annotations
 
 import math
-import socket
 import time
 
 import numpy as np
 import pytest
 from gui_stand_in import LinearStandInPlant
+from waiting import free_port
+from waiting import wait_for as wait_until
 
 from workbench import load_model
 from workbench.experiments.lessons import lesson_names, load_lesson
@@ -25,25 +26,15 @@ from workbench.gui.plots import Y_RANGE
 from workbench.reduced.mode_poses import roll_steer_of
 from workbench.reduced.whipple import eigen
 
+
+def wait_for(condition, timeout: float = 20.0, interval: float = 0.02):
+    """``waiting.wait_for`` with this module's longer default timeout."""
+    return wait_until(condition, timeout, interval)
+
+
 WEAVE_STEER_TO_ROLL = 1.2979
 """|steer / roll| of the benchmark's weave at 5 m/s (docs/teaching.md, from the eigenvector of
 Meijaard 2007's published matrices: eigenvalue -0.7753 + 4.4649i, Table 2)."""
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-def wait_for(condition, timeout: float = 20.0, interval: float = 0.02):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(interval)
-    raise AssertionError(f"condition not met within {timeout} s")
 
 
 @pytest.fixture(scope="module")

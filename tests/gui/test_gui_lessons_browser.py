@@ -16,8 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_gui_browser import (CHROMIUM, browser, capture, free_port,  # noqa: F401 (fixtures)
-                              open_page, pages, wait_for)
+from test_gui_browser import CHROMIUM, capture, free_port, open_page, wait_for
 
 from workbench import load_model
 from workbench.gui.events import SetModel

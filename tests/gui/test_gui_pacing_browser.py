@@ -13,11 +13,8 @@ from pathlib import Path
 import pytest
 from test_gui_browser import (
     CHROMIUM,
-    CHROMIUM_ARGS,
-    PAGES,
     free_port,
     open_page,
-    playwright_api,
     wait_for,
 )
 
@@ -30,24 +27,6 @@ pytestmark = [pytest.mark.browser,
               pytest.mark.skipif(not Path(CHROMIUM).exists(), reason="no /usr/bin/chromium")]
 
 PLAN_TIMEOUT_MS = 120_000
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with playwright_api.sync_playwright() as playwright:
-        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield chromium
-        chromium.close()
-
-
-@pytest.fixture
-def pages():
-    PAGES.clear()
-    yield PAGES
-    for page in PAGES:
-        if not page.is_closed():
-            page.close()
-    PAGES.clear()
 
 
 @pytest.fixture(scope="module")

@@ -7,36 +7,27 @@ from __future__ import annotations
 
 import gc
 import os
-import socket
 import time
 
 import pytest
 from gui_stand_in import LinearStandInPlant
 from tab_client import TabClient
+from waiting import free_port
+from waiting import wait_for as wait_until
 
 from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.events import Push, SetPaused, SetValue
 from workbench.gui.plots import MAX_SAMPLES
 from workbench.gui.sessions import FULL_MESSAGE
 
-TABS = 10
-"""The issue's classroom: ten tabs at once."""
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
 
 def wait_for(condition, timeout: float = 20.0, interval: float = 0.05):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(interval)
-    raise AssertionError(f"condition not met within {timeout} s")
+    """``waiting.wait_for`` with this module's longer default timeout."""
+    return wait_until(condition, timeout, interval)
+
+
+TABS = 10
+"""The issue's classroom: ten tabs at once."""
 
 
 def resident_mb() -> float:
