@@ -31,7 +31,7 @@ import sys
 import time
 from collections import Counter
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
@@ -65,11 +65,10 @@ def best_of(build: Callable[[], Callable[[], None]], repeats: int) -> float:
     return min(times)
 
 
-def bare_world(steps: int, dt: float) -> Callable[[], Callable[[], None]]:
+def bare_world(steps: int, make_plant: Callable[[], Any]) -> Callable[[], Callable[[], None]]:
+    """A builder of ``steps`` bare ``World.step`` calls on the skeleton of ``make_plant()``."""
     def build() -> Callable[[], None]:
-        plant = build_plant("benchmark", contact="tyre", dt=dt)
-        plant.reset(speed=SPEED)
-        world = plant.world
+        world = make_plant().world
 
         def go() -> None:
             for _ in range(steps):
@@ -126,17 +125,18 @@ def jointed_rider(steps: int) -> Callable[[], None]:
     return go
 
 
-def bare_jointed(steps: int) -> Callable[[], Callable[[], None]]:
-    def build() -> Callable[[], None]:
-        plant = build_plant("road59", dt=JOINTED_DT, rider_joints=True)
-        plant.reset(speed=5.0, roll_rate=0.1)
-        world = plant.world
+def tyre_skeleton(dt: float) -> Any:
+    """The tyre plant of the benchmark bicycle, reset at ``SPEED``."""
+    plant = build_plant("benchmark", contact="tyre", dt=dt)
+    plant.reset(speed=SPEED)
+    return plant
 
-        def go() -> None:
-            for _ in range(steps):
-                world.step()
-        return go
-    return build
+
+def jointed_skeleton() -> Any:
+    """road59 with its jointed rider, reset at 5 m/s."""
+    plant = build_plant("road59", dt=JOINTED_DT, rider_joints=True)
+    plant.reset(speed=5.0, roll_rate=0.1)
+    return plant
 
 
 def load_breakdown(seconds: float) -> Counter:
@@ -189,13 +189,15 @@ def main() -> None:
     clock = CLOCKS[args.clock]
     steps = round(args.seconds / DT)
     course_steps = round(args.seconds / COURSE_DT)
-    bare = best_of(bare_world(steps, DT), args.repeats) / steps * 1e6
-    bare_course = best_of(bare_world(course_steps, COURSE_DT), args.repeats) / course_steps * 1e6
+    bare = best_of(bare_world(steps, lambda: tyre_skeleton(DT)), args.repeats) / steps * 1e6
+    bare_course = best_of(bare_world(course_steps, lambda: tyre_skeleton(COURSE_DT)),
+                          args.repeats) / course_steps * 1e6
     tyres = best_of(lambda: tyres_only(steps), args.repeats) / steps * 1e6
     straight = best_of(lambda: straight_rig(args.seconds), args.repeats) / steps * 1e6
     course = best_of(lambda: course_rig(args.seconds), args.repeats) / course_steps * 1e6
     jointed_steps = round(JOINTED_SECONDS / JOINTED_DT)
-    bare_rider = best_of(bare_jointed(jointed_steps), args.repeats) / jointed_steps * 1e6
+    bare_rider = best_of(bare_world(jointed_steps, jointed_skeleton),
+                         args.repeats) / jointed_steps * 1e6
     rider = best_of(lambda: jointed_rider(jointed_steps), args.repeats) / jointed_steps * 1e6
 
     def line(name: str, us: float, base: float, dt: float) -> str:
