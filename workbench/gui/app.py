@@ -25,7 +25,6 @@ from .loop_writer import LoopWriter
 from .pacing_ride import PacedSimulation
 from .session import TITLE, Session, help_markdown
 from .sessions import SessionManager, default_max_sessions
-from .sharing import handshake_query
 from .simulation import (
     LAUNCH_ROLL_RATE,
     SELF_STABILITY,
@@ -131,9 +130,8 @@ class Workbench:
         session = Session(target, simulation, write=self.write,
                           publish_rate=options.publish_rate, speed_factor=options.speed_factor,
                           paused=options.paused, load_note=self._load_note)
-        tab = target if isinstance(target, viser.ClientHandle) else None
-        session.views.sharing.open(self.url, "" if tab is None else
-                                   handshake_query(self.server, tab.client_id))
+        session.views.sharing.open(self.url, self.server, target if isinstance(
+            target, viser.ClientHandle) else None)
         return session
 
     def _load_note(self) -> str:

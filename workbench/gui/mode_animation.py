@@ -7,6 +7,11 @@ and lateral position slowed to a visible rate and scaled to a visible roll
 Animate pauses the simulation and plays the clip in a loop on the scene
 (``Scene.show_poses``, written on viser's event loop); Stop releases the scene and gives the
 simulation back its own pause state.
+
+The bicycle animated is ``model()``: the one the eigenvalue plot shows. When that is a
+bicycle the 3D plant cannot carry (lesson c's two-mass-skate bicycle, Kooijman et al. 2011),
+its own eigenvector is animated on a drawing of it (``workbench.gui.skate_drawing``: point
+masses, frames, skates), the plant's bicycle hidden meanwhile, and the summary says so.
 """
 
 from __future__ import annotations
@@ -15,7 +20,8 @@ import math
 import threading
 import time
 from collections import deque
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import viser
 
@@ -24,7 +30,9 @@ from ..model.files import Model
 from ..reduced.mode_poses import linear_poses
 from ..reduced.modes import ModeShape, ModeTrajectory, mode_shape, mode_trajectory
 from .events import EventQueue, SetPaused
+from .model_switch import plant_can_carry
 from .scene import Scene
+from .skate_drawing import LinearDrawing
 
 MODES = ("weave", "capsize", "castering")
 ROLL_AMPLITUDE_DEG = 10.0
@@ -32,6 +40,13 @@ ROLL_AMPLITUDE_DEG = 10.0
 CLIP_SECONDS = 6.0
 """Length of the looped clip (animation seconds)."""
 FRAME_RATE = 30.0
+
+
+def drawing_note(model: Model) -> str:
+    """What the animation shows when the model is not the plant's bicycle."""
+    return (f"Animated: **{model.name}**'s own eigenvector, on a drawing of it (point masses, "
+            "frames, skates: the 3D plant cannot roll skates), the 3D bicycle hidden until "
+            "**Stop**.")
 
 
 def describe(shape: ModeShape, trajectory: ModeTrajectory) -> str:
@@ -80,6 +95,8 @@ class ModeAnimation:
         self.frames_shown = 0
         self.shown: deque[tuple[float, float]] = deque(maxlen=600)
         """(world roll, world steer) of the latest frames drawn, for tests and readouts."""
+        self.drawing: LinearDrawing | None = None
+        """The drawing of a bicycle the plant cannot carry, while its mode plays."""
         with gui.add_folder("Mode shapes"):
             self.mode = gui.add_dropdown("Mode", MODES, initial_value="weave")
             self.speed = gui.add_number("Mode speed (m/s)", initial_value=5.0, min=0.0,
@@ -100,8 +117,9 @@ class ModeAnimation:
         """Pause the simulation and play ``mode`` at ``speed`` (m/s) on the bicycle; a mode
         the model does not have at that speed is said in the summary instead."""
         self._halt()
+        model = self.model()
         try:
-            shape = mode_shape(self.model().benchmark, speed, mode)
+            shape = mode_shape(model.benchmark, speed, mode)
             trajectory = mode_trajectory(shape, duration_s=CLIP_SECONDS,
                                          roll_amplitude_rad=math.radians(ROLL_AMPLITUDE_DEG),
                                          samples=int(CLIP_SECONDS * FRAME_RATE) + 1,
@@ -111,11 +129,12 @@ class ModeAnimation:
             self.write(lambda: setattr(self.summary, "content", message))
             return
         self.shape, self.trajectory = shape, trajectory
-        text = describe(shape, trajectory)
+        drawn = not plant_can_carry(model)
+        text = describe(shape, trajectory) + (f"\n\n{drawing_note(model)}" if drawn else "")
         self.write(lambda: setattr(self.summary, "content", text))
         self.events.post(SetPaused(True))
         self._stop.clear()
-        self._thread = threading.Thread(target=self._play, args=(trajectory,),
+        self._thread = threading.Thread(target=self._play, args=(trajectory, model, drawn),
                                         name="mode-animation", daemon=True)
         self._thread.start()
 
@@ -129,23 +148,28 @@ class ModeAnimation:
         """Stop the clip, release the scene, and give the simulation its pause state back."""
         was_animating = self.animating
         self._halt()
-        self.write(self.scene.release)
+        self.write(self._release)
         if was_animating:
             self.events.post(SetPaused(self.resume_paused()))
 
-    def _play(self, trajectory: ModeTrajectory) -> None:
-        """The animation thread: one frame of the looped clip every 1 / FRAME_RATE s."""
-        parameters = self.model().benchmark
+    def _play(self, trajectory: ModeTrajectory, model: Model, drawn: bool) -> None:
+        """The animation thread: one frame of the looped clip every 1 / FRAME_RATE s, on the
+        plant's bodies or (``drawn``) on the drawing of ``model``."""
+        parameters = model.benchmark
         start = time.monotonic()
         n = len(trajectory.time_s)
         while not self._stop.is_set():
             elapsed = (time.monotonic() - start) % CLIP_SECONDS
             k = min(int(elapsed * FRAME_RATE), n - 1)
             roll, steer = float(trajectory.roll[k]), float(trajectory.steer[k])
-            poses = linear_poses(self.scene.bodies, parameters, roll=roll, steer=steer,
-                                 yaw=float(trajectory.yaw[k]),
-                                 lateral=float(trajectory.lateral[k]))
-            self.write(lambda: self._draw(poses, roll, steer))
+            yaw, lateral = float(trajectory.yaw[k]), float(trajectory.lateral[k])
+            if drawn:
+                self.write(lambda r=roll, s=steer, y=yaw, q=lateral:
+                           self._draw_model(model, r, s, y, q))
+            else:
+                poses = linear_poses(self.scene.bodies, parameters, roll=roll, steer=steer,
+                                     yaw=yaw, lateral=lateral)
+                self.write(lambda p=poses, r=roll, s=steer: self._draw(p, r, s))
             self._stop.wait(1.0 / FRAME_RATE)
 
     def _draw(self, poses: dict[str, Any], roll: float, steer: float) -> None:
@@ -154,3 +178,34 @@ class ModeAnimation:
         self.scene.show_poses(poses)
         self.shown.append((roll, steer))
         self.frames_shown += 1
+
+    def _draw_model(self, model: Model, roll: float, steer: float, yaw: float,
+                    lateral: float) -> None:
+        """Pose the drawing of ``model`` (made, and the plant's bodies hidden, at the first
+        frame)."""
+        if self._stop.is_set():
+            return
+        if self.drawing is None or self.drawing.model is not model:
+            self._remove_drawing()
+            self.drawing = LinearDrawing(self.scene.api, model)
+            self._show_plant(False)
+        self.scene.show_poses({})
+        self.drawing.show(roll=roll, steer=steer, yaw=yaw, lateral=lateral)
+        self.shown.append((roll, steer))
+        self.frames_shown += 1
+
+    def _show_plant(self, visible: bool) -> None:
+        for frame in self.scene.body_frames.values():
+            frame.visible = visible
+        self.scene.com.visible = visible
+
+    def _remove_drawing(self) -> None:
+        if self.drawing is not None:
+            self.drawing.remove()
+            self.drawing = None
+            self._show_plant(True)
+
+    def _release(self) -> None:
+        """On viser's event loop: the drawing gone, the plant's bodies back to the scene."""
+        self._remove_drawing()
+        self.scene.release()

@@ -2,7 +2,9 @@
 
 "Pin this design" keeps the design the eigenvalue plot shows now: its eigenvalue curves stay
 on that plot (lighter, dashed: ``EigenPlot.set_pinned``), a translucent ghost of its bodies
-stays in the scene (at the reference pose, turned with the current bicycle's heading), and a
+stays in the scene in the live bicycle's pose (its roll, steer and heading, placed by the
+pinned design's own linear kinematics: ``workbench.reduced.mode_poses.linear_poses``, so
+the pinned design's steer axis turns its front), and a
 table of the differences, current against pinned (``workbench.reduced.comparison``), is kept
 up to date as the design changes. "Unpin" removes all three.
 
@@ -23,12 +25,15 @@ import viser
 from ..model.bodies import RigidBody
 from ..model.files import Model
 from ..reduced.comparison import DesignComparison, compare_designs
+from ..reduced.mode_poses import linear_poses
 from ..reduced.whipple import EigenResult
 from .plots import EigenPlot
 from .scene import principal_frame, quaternions_wxyz
 
 GHOST_COLOUR = (120, 140, 170)
 GHOST_OPACITY = 0.3
+POSE_STEP = 1e-4
+"""Smallest change of roll, steer or yaw (rad) that moves the ghost (fewer messages)."""
 
 NO_PIN_TEXT = ("**Compare two designs.** Press *Pin this design*, then change the trail, "
                "head angle or rider mass: the pinned design's eigenvalues stay on the plot "
@@ -59,11 +64,6 @@ def comparison_markdown(comparison: DesignComparison) -> str:
     return "\n".join(lines)
 
 
-def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
-    """The quaternion (w, x, y, z) of a rotation by ``yaw`` rad about world z."""
-    return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
-
-
 class PinnedDesign:
     """Pin / Unpin buttons, the ghost bicycle, the pinned eigenvalue curves and the table.
 
@@ -83,6 +83,11 @@ class PinnedDesign:
         self.pinned: tuple[Model, EigenResult] | None = None
         self.comparison: DesignComparison | None = None
         self.ghost: Any = None
+        self.ghost_bodies: dict[str, tuple[RigidBody, np.ndarray, Any]] = {}
+        """Name -> (pinned body, its principal axes, its scene node)."""
+        self.ghost_pinned: Model | None = None
+        self.ghost_pose: tuple[float, float, float] | None = None
+        """(roll, steer, yaw) in rad the ghost was last drawn at."""
         self.folder = gui.add_folder("Compare designs", order=order)
         with self.folder:
             self.pin_button = gui.add_button("Pin this design")
@@ -138,6 +143,7 @@ class PinnedDesign:
         if self.ghost is not None:
             self.ghost.remove()
             self.ghost = None
+        self.ghost_bodies, self.ghost_pinned, self.ghost_pose = {}, None, None
         self.table.content = NO_PIN_TEXT
         self.unpin_button.disabled = True
         self.pin_button.label = "Pin this design"
@@ -150,15 +156,30 @@ class PinnedDesign:
         if self.ghost is not None:
             self.ghost.remove()
         self.ghost = self.scene.add_frame("/world/bicycle/ghost", show_axes=False)
+        self.ghost_bodies, self.ghost_pinned, self.ghost_pose = {}, model, None
         for body in self.bodies_of(model):
             semi_axes, axes = principal_frame(body)
-            self.scene.add_icosphere(
+            node = self.scene.add_icosphere(
                 f"/world/bicycle/ghost/{body.name}", radius=1.0, color=GHOST_COLOUR,
                 scale=tuple(float(a) for a in semi_axes), wxyz=tuple(quaternions_wxyz(axes)),
                 position=tuple(float(v) for v in np.asarray(body.com)), subdivisions=2,
                 opacity=GHOST_OPACITY, cast_shadow=False, receive_shadow=False)
+            self.ghost_bodies[body.name] = (body, axes, node)
 
-    def frame(self, yaw: float) -> None:
-        """Turn the ghost with the current bicycle's heading (each drawn frame)."""
-        if self.ghost is not None:
-            self.ghost.wxyz = yaw_wxyz(yaw)
+    def frame(self, yaw: float, roll: float = 0.0, steer: float = 0.0) -> None:
+        """Put the ghost in the live bicycle's pose (each drawn frame): ``roll`` and ``steer``
+        (world, rad) and heading ``yaw``, through the pinned design's linear kinematics."""
+        if self.ghost is None or self.ghost_pinned is None:
+            return
+        pose = (float(roll), float(steer), float(yaw))
+        if self.ghost_pose is not None and \
+                max(abs(a - b) for a, b in zip(pose, self.ghost_pose)) < POSE_STEP:
+            return
+        self.ghost_pose = pose
+        bodies = [body for body, _, _ in self.ghost_bodies.values()]
+        poses = linear_poses(bodies, self.ghost_pinned.benchmark, roll=pose[0], steer=pose[1],
+                             yaw=pose[2])
+        for name, (position, rotation) in poses.items():
+            _, axes, node = self.ghost_bodies[name]
+            node.position = tuple(float(v) for v in position)
+            node.wxyz = tuple(float(q) for q in quaternions_wxyz(rotation @ axes))

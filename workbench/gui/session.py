@@ -102,7 +102,7 @@ class Session:
             self.eigen_plot = EigenPlot(gui)
             self.eigen_panel = EigenPanel(gui, self.events)
             self.modes = ModeAnimation(gui, scene=self.scene, events=self.events, write=write,
-                                       model=lambda: self.simulation.model,
+                                       model=lambda: self.linear_model or self.simulation.model,
                                        resume_paused=lambda: self.controls.paused)
             self.forces_plot = TimeSeriesPlot(gui, "Lateral tyre force (N)",
                                               ("front", "rear"), unit="N")

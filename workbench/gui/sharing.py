@@ -11,6 +11,18 @@ the server sees that address's path in the websocket handshake. So the link is
 and on connect the server reads the handshake path of the tab (``handshake_query``) and
 applies its settings (``settings_events``) before the simulation's first step. The same
 query, ``?trail=0.1&head_angle_deg=72&...``, is what ``settings_query`` writes.
+
+viser 1.1.1 has no public way to that path: a ``ClientHandle`` offers ``client_id``,
+``scene``, ``gui``, ``camera`` and ``local_storage``, none of which carries the tab's address
+or request. So the one private read, ``ViserServer._websock_server._live_connections[id]
+.request.path``, is isolated in ``handshake_path``, which raises ``HandshakeUnreadable``
+naming what is missing (tests/gui/test_gui_teaching_rest.py fails on it if viser changes);
+at run time ``handshake_query`` turns that into "" and the share folder says links cannot be
+applied.
+
+In presenter mode (``--shared``) one simulation is every tab's: the first tab that connects
+(the presenter's) applies its link's settings to it; a later tab's link is not applied (it
+would move the simulation under the presenter) and that tab is told so in its own panel.
 """
 
 from __future__ import annotations
@@ -76,17 +88,52 @@ def link_query(link: str) -> str:
     return urlsplit(inner).query if inner else query
 
 
-def handshake_query(server: viser.ViserServer, client_id: int) -> str:
-    """The query string of the websocket handshake of tab ``client_id`` ("" if none).
+class HandshakeUnreadable(RuntimeError):
+    """viser no longer keeps the tab's websocket request where 1.1.1 does."""
+
+
+HANDSHAKE_ATTRIBUTES = ("_websock_server", "_live_connections")
+"""The private path to a tab's websocket connection in viser 1.1.1."""
+
+
+def handshake_path(server: viser.ViserServer, client_id: int) -> str:
+    """The websocket handshake path (with its query) of tab ``client_id``.
 
     viser 1.1.1 keeps each tab's ``websockets`` connection (whose ``request.path`` is the
-    handshake path) in its websocket server's ``_live_connections``, and offers no public
-    accessor: read here, never written; "" if a later viser moves it."""
-    connections = getattr(getattr(server, "_websock_server", None), "_live_connections", {})
-    connection = connections.get(client_id)
+    handshake path) in ``server._websock_server._live_connections`` and has no public
+    accessor (module docstring). Read here and nowhere else, never written;
+    ``HandshakeUnreadable`` naming the missing piece if a viser moves it."""
+    holder: Any = server
+    for name in HANDSHAKE_ATTRIBUTES:
+        if not hasattr(holder, name):
+            raise HandshakeUnreadable(f"viser {viser.__version__} has no {name} on "
+                                      f"{type(holder).__name__}: a link's settings cannot be "
+                                      "read from the tab's websocket handshake")
+        holder = getattr(holder, name)
+    connection = holder.get(client_id) if isinstance(holder, dict) else None
     request = getattr(connection, "request", None)
-    path = str(getattr(request, "path", "") or "")
-    return path.partition("?")[2]
+    path = getattr(request, "path", None)
+    if not isinstance(path, str):
+        raise HandshakeUnreadable(f"viser {viser.__version__}: tab {client_id}'s connection "
+                                  "has no request.path")
+    return path
+
+
+def handshake_query(server: viser.ViserServer, client_id: int) -> str:
+    """The query string of tab ``client_id``'s websocket handshake ("" if none, or if this
+    viser does not let it be read: ``handshake_path``)."""
+    try:
+        return handshake_path(server, client_id).partition("?")[2]
+    except HandshakeUnreadable:
+        return ""
+
+
+PRESENTER_REFUSED = ("**Link not applied:** this is presenter mode, one simulation for every "
+                     "tab; only the first tab's (the presenter's) link sets it up.")
+"""What a later tab of presenter mode that came with a link is told, in its own panel."""
+
+UNREADABLE = ("**Links cannot be applied** by this viser version (it does not let the server "
+              "read a tab's address); the link still shows the settings.")
 
 
 def png_bytes(image: Any) -> bytes:
@@ -110,6 +157,11 @@ class Sharing:
         self.page_url = "http://127.0.0.1:8080"
         self.shown_settings: Settings | None = None
         self.downloads = 0
+        self.server: viser.ViserServer | None = None
+        self.presenter_tabs = 0
+        """Tabs connected so far in presenter mode (the first one's link applies)."""
+        self.refused_links = 0
+        """Later presenter-mode tabs whose link was not applied."""
         self.folder = gui.add_folder("Share and export", order=order)
         with self.folder:
             self.link = gui.add_text("Link", "", hint="copy this link to reopen this set-up")
@@ -119,11 +171,38 @@ class Sharing:
         self.screenshot_button.on_click(lambda event: self.send_screenshot(event.client))
         self.link.on_update(lambda _: self._link_edited())
 
-    def open(self, page_url: str, query: str) -> None:
-        """The page's address (for the link) and the tab's own settings query to apply."""
+    def open(self, page_url: str, server: viser.ViserServer,
+             tab: viser.ClientHandle | None) -> None:
+        """The page's address (for the link), and where a link's settings come from: a tab's
+        own session (``tab``) applies that tab's handshake query now; presenter mode
+        (``tab`` None) applies the first tab's when it connects (module docstring)."""
         self.page_url = page_url
-        if query:
+        self.server = server
+        if tab is not None:
+            self.apply_query(self._query_of(tab))
+        else:
+            server.on_client_connect(self._presenter_tab)
+
+    def _query_of(self, tab: viser.ClientHandle) -> str:
+        """The tab's link query; "" and a note in its panel if viser hides it."""
+        try:
+            return handshake_path(self.server, tab.client_id).partition("?")[2]
+        except HandshakeUnreadable:
+            with self.folder:
+                tab.gui.add_markdown(UNREADABLE)
+            return ""
+
+    async def _presenter_tab(self, client: viser.ClientHandle) -> None:
+        """Presenter mode, on viser's event loop: the first tab's link applies; a later tab
+        that brought one is told why not, in its own panel."""
+        query = self._query_of(client)
+        first, self.presenter_tabs = self.presenter_tabs == 0, self.presenter_tabs + 1
+        if first:
             self.apply_query(query)
+        elif query:
+            with self.folder:
+                client.gui.add_markdown(PRESENTER_REFUSED)
+            self.refused_links += 1
 
     def apply_query(self, query: str) -> bool:
         """Post the query's settings (False and the error said if any is refused)."""

@@ -101,6 +101,6 @@ class Views:
         origin = np.array([position[0], position[1], position[2] if position.size > 2 else 0.0])
         self.push.frame(snapshot, origin)
         self.wind.frame(settings, snapshot.yaw, "wind_speed" in self.live_fields())
-        self.pin.frame(snapshot.yaw)
+        self.pin.frame(snapshot.yaw, snapshot.roll, snapshot.steer)
         self.sharing.frame(settings)
 

@@ -20,7 +20,7 @@ The wheels' spin angle is not a coordinate of the linear model and is not drawn.
 from __future__ import annotations
 
 import math
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -69,6 +69,22 @@ def linear_poses(bodies: Iterable[RigidBody], parameters: BenchmarkParameters, *
         else:
             poses[body.name] = (offset + rear @ com, rear)
     return poses
+
+
+def linear_points(points: NDArray[np.float64], steered: NDArray[np.bool_],
+                  parameters: BenchmarkParameters, *, roll: float, steer: float,
+                  yaw: float = 0.0, lateral: float = 0.0) -> NDArray[np.float64]:
+    """Points (n, 3, world axes, reference configuration) carried by the rear frame, or by
+    the front assembly where ``steered``, moved by the kinematics of the module docstring:
+    p = lateral + R_rear p_ref (rear), lateral + R_rear (a + R_axis(steer) (p_ref - a))
+    (front). What a drawing of a point-mass bicycle (the two-mass skate) is posed with."""
+    rear = rear_rotation(roll, yaw)
+    pivot = np.array([parameters.w + parameters.c, 0.0, 0.0])
+    turn = rotation_about(steer_axis_world(parameters.lam), steer)
+    ref = np.asarray(points, dtype=float)
+    front = pivot + (ref - pivot) @ turn.T
+    moved = np.where(np.asarray(steered, dtype=bool)[:, None], front, ref) @ rear.T
+    return moved + np.array([0.0, lateral, 0.0])
 
 
 def roll_steer_of(rear: NDArray[np.float64], front: NDArray[np.float64],
