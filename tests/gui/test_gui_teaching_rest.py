@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import re
 import time
-import xml.etree.ElementTree as ElementTree
+from xml.etree import ElementTree
 
 import msgspec
 import numpy as np
@@ -171,9 +171,11 @@ def test_the_pinned_ghost_takes_the_live_bicycles_lean_and_steer(presenter):
                     roll_steer_of(live["rear_frame"], live["front_frame"], lam))
         return session.write(both)
 
-    readings = wait_for(lambda: (lambda r: r if abs(r[1][0]) > math.radians(0.3) else None)(
-        read()), timeout=20.0)
-    ghost, live = readings
+    def leaning():
+        readings = read()
+        return readings if abs(readings[1][0]) > math.radians(0.3) else None
+
+    ghost, live = wait_for(leaning, timeout=20.0)
     assert ghost == pytest.approx(live, abs=math.radians(0.01))
     assert abs(ghost[1]) > 0.0
 
