@@ -29,6 +29,7 @@ from workbench.experiments.lessons import lesson_names, load_lesson
 from workbench.gui.app import TITLE, Workbench, WorkbenchOptions, help_markdown
 from workbench.gui.events import Push, SetValue
 from workbench.gui.mode_animation import CLIP_SECONDS
+from workbench.gui.root_locus import VIEWS, crossing, root_locus_points
 from workbench.gui.sharing import (
     PRESENTER_REFUSED,
     HandshakeUnreadable,
@@ -297,3 +298,31 @@ def test_the_title_is_drawn_whole_inside_the_logo():
     assert text is not None and text.text == TITLE
     width = float(root.get("viewBox").split()[2])
     assert float(text.get("x")) + float(text.get("textLength")) <= width - 4
+
+
+# -- f. the root locus ---------------------------------------------------------------------
+def test_the_root_locus_replaces_the_frequency_plot_and_crosses_at_the_critical_speeds(
+        presenter):
+    """Meijaard et al. 2007, Table 2 (benchmark): the weave pair's real part is zero at the
+    weave speed 4.292 m/s and the capsize root's at the capsize speed 6.024 m/s; on the root
+    locus those are the points on the imaginary axis (within 0.02 1/s). Choosing the view
+    hides the frequency plot and shows the drawing; choosing back restores it."""
+    session = presenter.shared
+    wait_for(lambda: session.eigen_result is not None)
+    result = session.eigen_result
+    assert result.weave_speed == pytest.approx(4.292, abs=0.005)
+    assert result.capsize_speed == pytest.approx(6.024, abs=0.005)
+    weave = crossing(result, 0, result.weave_speed)
+    capsize = crossing(result, 2, result.capsize_speed)
+    assert abs(weave.real) < 0.02 and abs(weave.imag) > 1.0  # an oscillation
+    assert abs(capsize.real) < 0.02 and capsize.imag == 0.0
+    real, _, speed = root_locus_points(result)
+    assert real.size == 4 * len(result.speeds) and set(np.unique(speed)) == \
+        set(result.speeds.astype(float))
+    view = session.root_locus
+    view.show(VIEWS[1])
+    wait_for(lambda: view.drawn is result and not session.eigen_panel.frequency.handle.visible
+             and view.image.visible)
+    assert view.image.image.shape[0] > 200 and view.image.image.min() < 100  # drawn
+    view.show(VIEWS[0])
+    wait_for(lambda: session.eigen_panel.frequency.handle.visible and not view.image.visible)

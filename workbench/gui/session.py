@@ -34,6 +34,7 @@ from .mode_animation import ModeAnimation
 from .pacing_panel import PacingControls, WPrimePlot
 from .plot_views import PlotViews
 from .plots import EigenPlot, TimeSeriesPlot
+from .root_locus import RootLocusView
 from .scene import Scene
 from .simulation import SCENARIOS, TIME_TRIAL, TYRE_SCENARIOS, Simulation, Snapshot, \
     format_duration
@@ -101,6 +102,7 @@ class Session:
                                              unit="deg")
             self.eigen_plot = EigenPlot(gui)
             self.eigen_panel = EigenPanel(gui, self.events)
+            self.root_locus = RootLocusView(gui, self.eigen_panel.frequency.handle, write=write)
             self.modes = ModeAnimation(gui, scene=self.scene, events=self.events, write=write,
                                        model=lambda: self.linear_model or self.simulation.model,
                                        resume_paused=lambda: self.controls.paused)

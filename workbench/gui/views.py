@@ -69,9 +69,10 @@ class Views:
             self.geometry_caption = gui.add_markdown("")
 
     def eigen_ready(self, model: Model) -> None:
-        """On the eigen worker's thread: the comparison table and, if the geometry changed,
-        the side view."""
+        """On the eigen worker's thread: the comparison table, the root locus (if shown) and,
+        if the geometry changed, the side view."""
         self.pin.eigen_ready(model)
+        self.session.root_locus.eigen_ready(self.session.eigen_result)
         key = geometry_key(model)
         if key != self.drawn_geometry:
             self.drawn_geometry = key
