@@ -19,6 +19,8 @@ import pytest
 from test_gui_browser import CHROMIUM, capture, free_port, open_page, wait_for
 
 from workbench import load_model
+from workbench.core.paths import STATIC_DIR
+from workbench.gui.app import TITLE
 from workbench.gui.events import SetModel
 from workbench.gui.lessons_tab import CHOOSE, check_key, lesson_label
 from workbench.reduced.mode_poses import roll_steer_of
@@ -169,4 +171,39 @@ def test_animate_weave_at_5_mps_moves_roll_and_steer(browser, bench, pages):
     page.wait_for_function("document.body.innerText.includes('0.711 Hz')", timeout=30_000)
     press(visible(page.get_by_role("button", name="Stop", exact=True)))
     wait_for(lambda: not bench.loop.paused and not scene.held, timeout=30.0)
+    page.close()
+
+
+DRAWING_NODE = "/world/bicycle/linear_drawing/rear_frame"
+
+
+def test_title_help_and_the_skates_drawing_in_the_page(browser, bench, pages):
+    """The logo's title, laid out by Chromium, ends inside the image (it was cut at
+    "workbe"); the Help tab states the capsize speed (6.02 m/s, Meijaard 2007 Table 2); with
+    lesson c on, Animate draws the two-mass-skate bicycle in the page's scene
+    (``/world/bicycle/linear_drawing``) and says so, and Stop removes it."""
+    svg = (STATIC_DIR / "logo.svg").read_text(encoding="utf-8")
+    shot = browser.new_page(viewport={"width": 400, "height": 100})
+    shot.set_content(f"<body style='margin:0'>{svg}</body>")
+    right, width = shot.evaluate("""() => { const t = document.querySelector('text');
+        const b = t.getBBox(); return [b.x + b.width,
+        document.querySelector('svg').viewBox.baseVal.width]; }""")
+    shot.close()
+    assert right <= width - 2
+    page = open_page(browser, bench, viewport=(700, 500))
+    assert page.locator(f"img[alt={TITLE!r}]").count() >= 1
+    page.get_by_role("tab", name="Help").click(force=True)
+    page.wait_for_function("document.body.innerText.includes('Capsize speed, 6.02 m/s')",
+                           timeout=60_000)
+    page.get_by_role("tab", name="Plots").click(force=True)
+    bench.shared.lessons.open("c_what_makes_it_stable")
+    wait_for(lambda: bench.shared.linear_model is not None, timeout=30.0)
+    press(visible(page.get_by_role("button", name="Animate", exact=True)))
+    has_drawing = f"() => !!window.__viserMutable.nodeRefFromName[{DRAWING_NODE!r}]"
+    page.wait_for_function(has_drawing, timeout=60_000)
+    page.wait_for_function("document.body.innerText.includes('on a drawing of it')",
+                           timeout=30_000)
+    press(visible(page.get_by_role("button", name="Stop", exact=True)))
+    page.wait_for_function(f"() => !({has_drawing})()", timeout=60_000)
+    bench.shared.lessons.open("a_self_stability")
     page.close()
