@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_gui_browser import CHROMIUM, capture, free_port, open_page, wait_for
+from test_gui_browser import CHROMIUM, OPEN_TIMEOUT_MS, capture, free_port, open_page, wait_for
 
 from workbench import load_model
 from workbench.core.paths import STATIC_DIR
@@ -177,6 +177,17 @@ def test_animate_weave_at_5_mps_moves_roll_and_steer(browser, bench, pages):
 DRAWING_NODE = "/world/bicycle/linear_drawing/rear_frame"
 
 
+def show_tab(page, tab: str, shown) -> None:
+    """Click the plots panel's tab ``tab`` until ``shown()`` (a click while the page is still
+    building can be lost), up to 90 s."""
+    deadline = time.monotonic() + 90.0
+    while not shown():
+        assert time.monotonic() < deadline, f"tab {tab} never showed"
+        page.get_by_role("tab", name=tab).click(force=True, no_wait_after=True,
+                                                timeout=OPEN_TIMEOUT_MS)
+        time.sleep(2.0)
+
+
 def test_title_help_and_the_skates_drawing_in_the_page(browser, bench, pages):
     """The logo's title, laid out by Chromium, ends inside the image (it was cut at
     "workbe"); the Help tab states the capsize speed (6.02 m/s, Meijaard 2007 Table 2); with
@@ -192,10 +203,9 @@ def test_title_help_and_the_skates_drawing_in_the_page(browser, bench, pages):
     assert right <= width - 2
     page = open_page(browser, bench, viewport=(700, 500))
     assert page.locator(f"img[alt={TITLE!r}]").count() >= 1
-    page.get_by_role("tab", name="Help").click(force=True)
-    page.wait_for_function("document.body.innerText.includes('Capsize speed, 6.02 m/s')",
-                           timeout=60_000)
-    page.get_by_role("tab", name="Plots").click(force=True)
+    show_tab(page, "Help", lambda: "Capsize speed, 6.02 m/s" in page.inner_text("body"))
+    show_tab(page, "Plots", lambda: visible(
+        page.get_by_role("button", name="Animate", exact=True)).is_visible())
     bench.shared.lessons.open("c_what_makes_it_stable")
     wait_for(lambda: bench.shared.linear_model is not None, timeout=30.0)
     press(visible(page.get_by_role("button", name="Animate", exact=True)))
