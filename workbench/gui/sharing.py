@@ -8,7 +8,7 @@ the server sees that address's path in the websocket handshake. So the link is
 
     http://HOST:PORT/?websocket=ws%3A%2F%2FHOST%3APORT%2F%3Ftrail%3D0.1%26...
 
-and on connect the server reads the handshake path of the tab (``handshake_query``) and
+and on connect the server reads the handshake path of the tab (``handshake_path``) and
 applies its settings (``settings_events``) before the simulation's first step. The same
 query, ``?trail=0.1&head_angle_deg=72&...``, is what ``settings_query`` writes.
 
@@ -17,8 +17,8 @@ viser 1.1.1 has no public way to that path: a ``ClientHandle`` offers ``client_i
 or request. So the one private read, ``ViserServer._websock_server._live_connections[id]
 .request.path``, is isolated in ``handshake_path``, which raises ``HandshakeUnreadable``
 naming what is missing (tests/gui/test_gui_teaching_rest.py fails on it if viser changes);
-at run time ``handshake_query`` turns that into "" and the share folder says links cannot be
-applied.
+at run time the tab then gets no settings from its link and the share folder says links
+cannot be applied.
 
 In presenter mode (``--shared``) one simulation is every tab's: the first tab that connects
 (the presenter's) applies its link's settings to it; a later tab's link is not applied (it
@@ -117,15 +117,6 @@ def handshake_path(server: viser.ViserServer, client_id: int) -> str:
         raise HandshakeUnreadable(f"viser {viser.__version__}: tab {client_id}'s connection "
                                   "has no request.path")
     return path
-
-
-def handshake_query(server: viser.ViserServer, client_id: int) -> str:
-    """The query string of tab ``client_id``'s websocket handshake ("" if none, or if this
-    viser does not let it be read: ``handshake_path``)."""
-    try:
-        return handshake_path(server, client_id).partition("?")[2]
-    except HandshakeUnreadable:
-        return ""
 
 
 PRESENTER_REFUSED = ("**Link not applied:** this is presenter mode, one simulation for every "
