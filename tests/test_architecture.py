@@ -59,9 +59,6 @@ LAZY_LOADERS = {
 """Modules whose in-function imports of the package are the lazy loading itself."""
 
 IN_FUNCTION_IMPORTS_WHILE_REWORKED = {
-    # being rewritten onto the one run loop by another developer; its in-function imports go
-    # with that rewrite (remove the entry then)
-    "workbench/gui/simulation.py",
 }
 
 

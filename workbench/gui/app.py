@@ -15,26 +15,25 @@ from viser.theme import TitlebarConfig, TitlebarImage
 
 from ..core.paths import COURSES_DIR, STATIC_DIR
 from ..course.course_files import read_course
+from ..model.edits import geometry_of, rider_mass_of
 from ..model.files import Model, load_model
 from ..reduced.martin_pointmass import RiderBike
 from ..reduced.martin_pointmass import simulate as pointmass_ride
+from ..scenario.build import scenario_model
+from ..scenario.library import LAUNCH_ROLL_RATE
+from ..scenario.scenario import Scenario
 from .binding import check_host, check_port
 from .events import EventQueue
 from .loop import SimulationLoop
 from .loop_writer import LoopWriter
 from .pacing_ride import PacedSimulation
+from .scenario_choice import check_viewable, user_settings
+from .scenario_menu import SCENARIOS, SELF_STABILITY, USER_SCENARIO
 from .session import TITLE, Session, help_markdown
 from .sessions import SessionManager, default_max_sessions
+from .settings import Settings
 from .sharing import handshake_query
-from .simulation import (
-    LAUNCH_ROLL_RATE,
-    SELF_STABILITY,
-    PlantFactory,
-    Settings,
-    Simulation,
-    geometry_of,
-    rider_mass_of,
-)
+from .simulation import PlantFactory, Simulation
 
 DEFAULT_COURSE = COURSES_DIR / \
     "undulating_2_5_mile.csv"
@@ -76,10 +75,17 @@ class Workbench:
     that a bad one is a ``ModelError``, not a server thread that never comes up."""
 
     def __init__(self, options: WorkbenchOptions = WorkbenchOptions(), *,
-                 model: Model | None = None, plant_factory: PlantFactory | None = None) -> None:
+                 model: Model | None = None, plant_factory: PlantFactory | None = None,
+                 scenario: Scenario | None = None) -> None:
         self.options = options
         self.host = check_host(options.host, field="host")
         check_port(options.port, field="port")
+        self.user_scenario = None if scenario is None else check_viewable(scenario)
+        """The user's own scenario (``workbench.serve(scenario)``): "Your scenario" on the
+        menu, on its own model."""
+        if scenario is not None:
+            model = scenario_model(scenario.model, scenario.directory if scenario.source
+                                   else None)
         base_model = model or load_model(options.model)
         course = None
         if options.course:
@@ -87,8 +93,12 @@ class Workbench:
         trail, head = geometry_of(base_model)
         settings = Settings(trail=trail, head_angle_deg=head,
                             rider_mass=rider_mass_of(base_model) or Settings.rider_mass,
-                            launch_roll_rate=options.launch_roll_rate).with_value(
-                                "scenario", options.scenario)
+                            launch_roll_rate=options.launch_roll_rate)
+        menu = SCENARIOS
+        if scenario is not None:
+            settings = user_settings(scenario, settings)
+            menu = (USER_SCENARIO,) + SCENARIOS
+        settings = settings.with_value("scenario", options.scenario, menu)
         self.base_model = base_model
         self.course = course
         self.settings = settings
@@ -118,7 +128,8 @@ class Workbench:
         numba and compiles the kernel (about 100 MB and 1 s), which belongs to the start, not
         to a visitor's first time trial (the soak counted it as 100 MB of growth)."""
         simulation = PacedSimulation(self.base_model, settings=self.settings,
-                                     plant_factory=self.plant_factory, course=self.course)
+                                     plant_factory=self.plant_factory, course=self.course,
+                                     user_scenario=self.user_scenario)
         if self.course is not None and not self._pointmass_loaded:
             pointmass_ride(self.course, RiderBike(mass=self.base_model.benchmark.total_mass,
                                                   cda=Settings.cda, crr=0.004), Settings.power)

@@ -13,7 +13,9 @@ from typing import Any, Callable, Iterable
 import viser
 
 from .events import EventQueue, Push, Reset, SetPaused, SetSpeedFactor, SetValue
-from .simulation import LIMITS, Settings, Snapshot
+from .settings import Settings
+from .slider_limits import LIMITS
+from .snapshot import Snapshot
 
 SLOW_MOTION_FACTOR = 0.25
 

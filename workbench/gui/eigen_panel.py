@@ -29,7 +29,7 @@ from ..model.files import Model
 from ..reduced.whipple import EigenResult
 from .events import EventQueue, SetValue
 from .plots import PLOT_PADDING, SERIES_COLOURS, band_column, band_series
-from .simulation import LIMITS
+from .slider_limits import LIMITS
 
 TYRE_SPEEDS = np.linspace(0.5, 10.0, 20)
 """Speeds (m/s) at which the tyre plant is linearised (20 speeds: about 2 s of CPU)."""

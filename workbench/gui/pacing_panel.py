@@ -14,7 +14,8 @@ import viser
 from .events import EventQueue
 from .pacing_ride import PACING_CHOICES, PACING_LIMITS, PacedSimulation, SetPacing
 from .plots import TimeSeriesPlot
-from .simulation import TIME_TRIAL, Simulation
+from .scenario_menu import TIME_TRIAL
+from .simulation import Simulation
 
 WPRIME_PLOT_STEP = 10.0
 """Metres between samples of the W' plot (400 samples for the 4 km course)."""

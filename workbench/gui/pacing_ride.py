@@ -35,7 +35,10 @@ from ..core.errors import ModelError
 from ..experiments.pacing_study import PacingResult, pace
 from ..reduced.martin_pointmass import MIN_DRIVE_SPEED, PowerProfile, RiderBike, SteadyWind
 from ..reduced.wprime import CriticalPower, wprime_balance
-from .simulation import TIME_TRIAL, Limit, Simulation, format_duration
+from .scenario_menu import TIME_TRIAL
+from .simulation import Simulation
+from .slider_limits import Limit, checked_number
+from .snapshot import format_duration
 
 CONSTANT_POWER = "Constant power"
 OPTIMAL_PLAN = "Optimal plan"
@@ -72,7 +75,7 @@ class PacingSettings:
 
     def with_value(self, name: str, value: Any) -> PacingSettings:
         """A copy with ``name`` set; ModelError for an unknown field or a value outside its
-        range."""
+        range (``workbench.gui.slider_limits.checked_number``, as the simulation's sliders)."""
         if name == "pacing":
             if value not in PACING_CHOICES:
                 raise ModelError(f"must be one of {', '.join(PACING_CHOICES)}",
@@ -80,15 +83,7 @@ class PacingSettings:
             return replace(self, pacing=str(value))
         if name not in PACING_LIMITS:
             raise ModelError("not a pacing setting", field=name, value=value)
-        limit = PACING_LIMITS[name]
-        try:
-            number = float(value)
-        except (TypeError, ValueError):
-            raise ModelError("must be a number", field=name, value=value) from None
-        if not math.isfinite(number) or not limit.low - 1e-9 <= number <= limit.high + 1e-9:
-            raise ModelError(f"must be between {limit.low:g} and {limit.high:g} {limit.unit}",
-                             field=name, value=value)
-        return replace(self, **{name: number})
+        return replace(self, **{name: checked_number(name, value, PACING_LIMITS[name])})
 
     @property
     def physiology(self) -> CriticalPower:

@@ -10,7 +10,7 @@ from typing import Any
 import viser
 from viser import uplot
 
-from .simulation import TIME_TRIAL, TYRE_SCENARIOS
+from .scenario_menu import TIME_TRIAL, TYRE_SCENARIOS
 
 FIXED_ROLL_RANGE_DEG = 10.0
 """The fixed roll-and-steer scale: -10 to +10 deg."""

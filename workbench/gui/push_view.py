@@ -124,10 +124,12 @@ class PushView:
             self.duration_input.value = size.duration
 
     def frame(self, snapshot: Any, origin: np.ndarray) -> None:
-        """Show the arrow while the push acts (``snapshot.pushing``), hide it after."""
+        """Show the arrow while a push acts (``snapshot.pushing``: the page's or the
+        scenario's, ``snapshot.push_force``), hide it after."""
         if snapshot.pushing:
+            force = snapshot.push_force or self.pushed_force  # the scenario's or the page's
             self.arrow.points = push_arrow(snapshot.centre_of_mass - origin, snapshot.yaw,
-                                           self.pushed_force)
+                                           force)
             if not self.arrow.visible:
                 self.arrow.visible = True
         elif self.arrow.visible:

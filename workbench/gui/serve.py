@@ -9,8 +9,12 @@ the running viser workbench (``workbench.gui.app.Workbench``) back. ``x`` may be
   scenario is that plant, loads included (the workbench then launches it at its launch speed
   and roll rate, as it does every plant); a restart or a changed slider builds a new plant of
   the same model;
-- a scenario (``Scenario.from_toml``, anything with a ``model``): its model,
-  launched with the scenario's ``roll_rate``.
+- a ``workbench.Scenario`` (``Scenario.from_toml(path)``): the menu gets "Your scenario",
+  selected at the start, which runs that scenario through the one run loop
+  (``workbench.scenario``) as ``workbench.run(scenario)`` does: its road drawn, its pushes
+  (with their arrows), contact, power, wind and controllers; Reset re-runs it and the
+  sliders edit it (``workbench.gui.scenario_choice``). One the page cannot run is a
+  ModelError naming the field.
 
 ``serve`` prints the URL and, with ``block=True`` (the default), serves until ``seconds`` have
 passed or Ctrl-C; with ``block=False`` it returns at once and the caller calls ``stop()``.
@@ -26,9 +30,11 @@ from typing import Any
 from ..core.errors import ModelError
 from ..model.files import Model
 from ..plant import build_plant
+from ..scenario.scenario import Scenario
 from .app import Workbench, WorkbenchOptions
 from .binding import DEFAULT_HOST
-from .simulation import SELF_STABILITY, PlantFactory
+from .scenario_menu import SELF_STABILITY, USER_SCENARIO
+from .simulation import PlantFactory
 
 
 def first_plant_factory(plant: Any) -> PlantFactory:
@@ -60,28 +66,27 @@ def workbench_for(subject: Any, options: WorkbenchOptions) -> Workbench:
     if is_plant(subject):
         return Workbench(options, model=subject.model,
                          plant_factory=first_plant_factory(subject))
-    model = getattr(subject, "model", None)
-    if isinstance(model, Model):
-        roll_rate = getattr(subject, "values", {}).get("roll_rate")
-        if roll_rate is not None:
-            options = replace(options, launch_roll_rate=float(roll_rate))
-        return Workbench(options, model=model)
+    if isinstance(subject, Scenario):
+        return Workbench(options, scenario=subject)
     raise ModelError("serve() shows a model (name, path or Model), a plant or a scenario",
                      field="serve", value=type(subject).__name__)
 
 
 def serve(subject: Any = None, *, host: str = DEFAULT_HOST, port: int = 8080,
-          scenario: str = SELF_STABILITY, course: str | None = None,
+          scenario: str | None = None, course: str | None = None,
           seconds: float | None = None, block: bool = True, shared: bool = False,
           max_sessions: int | None = None) -> Workbench:
     """Open the live browser view of ``subject`` (module docstring) and return the workbench.
 
-    ``scenario`` is the workbench's menu entry to start in, ``course`` a course file for its
+    ``scenario`` is the workbench's menu entry to start in (default "Your scenario" for a
+    ``Scenario``, else Self-stability), ``course`` a course file for its
     time trial (default: the workbench's), ``seconds`` how long to serve with ``block``;
     ``shared`` one simulation for every tab (presenter mode), else one per tab, at most
     ``max_sessions`` (default from the core count). A plant is one object, the user's own:
     it is always served in presenter mode, every tab following it."""
     shared = shared or is_plant(subject)
+    if scenario is None:
+        scenario = USER_SCENARIO if isinstance(subject, Scenario) else SELF_STABILITY
     options = WorkbenchOptions(host=host, port=port, scenario=scenario, shared=shared,
                                max_sessions=max_sessions)
     if course is not None:

@@ -34,9 +34,10 @@ from .mode_animation import ModeAnimation
 from .pacing_panel import PacingControls, WPrimePlot
 from .plot_views import PlotViews
 from .plots import EigenPlot, TimeSeriesPlot
+from .scenario_menu import TIME_TRIAL, TYRE_SCENARIOS
 from .scene import Scene
-from .simulation import SCENARIOS, TIME_TRIAL, TYRE_SCENARIOS, Simulation, Snapshot, \
-    format_duration
+from .simulation import Simulation
+from .snapshot import Snapshot, format_duration
 from .views import Views
 
 TITLE = "Cycling dynamics workbench"
@@ -88,7 +89,8 @@ class Session:
         self.events = EventQueue()
         self.simulation = simulation
         gui = target.gui
-        self.controls = Controls(gui, self.events, simulation.settings, scenarios=SCENARIOS,
+        self.controls = Controls(gui, self.events, simulation.settings,
+                                 scenarios=simulation.scenarios,
                                  live_fields=simulation.live_fields, speed_factor=speed_factor,
                                  paused=paused, write=write)
         self.controls.follow.on_update(lambda _: self._set_follow(self.controls.follow.value))

@@ -3,26 +3,28 @@
 The GUI knows nothing of DART and keeps no physics of its own. It talks to ``Simulation``:
 ``apply(event)`` between steps, ``step(n)``, ``snapshot()`` for drawing. Each of its scenarios
 is a library scenario (``workbench.scenario.library``: the step steer is the paper's
-``PAPER_STEP_STEER``, the time trial the course ride) run by the one run loop
+``PAPER_STEP_STEER``, the time trial the course ride) or the user's own (handed to
+``workbench.serve``, ``workbench.gui.scenario_choice``), run by the one run loop
 (``workbench.scenario.simulation.Simulation``, with ``workbench.plant.build_plant`` or an
 injected factory of the same signature). ``Simulation`` rebuilds the run when a geometry
-setting changes (keeping speed, position, heading, roll and steer), and turns the plant's
-readouts into a ``Snapshot`` of plain arrays.
+setting changes (keeping speed, position, heading, roll and steer; the user's scenario, a
+script in time, re-runs from its start instead), and turns the plant's readouts into a
+``Snapshot`` of plain arrays.
 
-Scenarios are listed in ``SCENARIOS`` only when the physics they need is importable, so the
-menu never offers something that is not modelled.
+The settings (``workbench.gui.settings``), their sliders (``workbench.gui.slider_limits``) and
+the menu (``workbench.gui.scenario_menu``) live in their own modules; the names other modules
+import from here are listed in ``__all__``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any, Callable
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..components.drag import Wind
 from ..core.errors import ModelError
 from ..core.frames import steer_axis_world
 from ..loads.timed import LateralPush
@@ -30,81 +32,43 @@ from ..model.bodies import RigidBody, benchmark_bodies
 from ..model.edits import geometry_of, rider_mass_of, with_rider_mass
 from ..model.files import Model
 from ..model.geometry import adjust_geometry
+from ..plant import build_plant
 from ..reduced.martin_pointmass import RiderBike, SteadyWind
 from ..reduced.martin_pointmass import simulate as pointmass_ride
-from ..scenario import library
-from ..scenario.library import COURSE_DT, LAUNCH_ROLL_RATE
+from ..scenario.build import road_surface
+from ..scenario.library import LAUNCH_ROLL_RATE
 from ..scenario.parts import InitialState
 from ..scenario.scenario import Scenario
 from ..scenario.simulation import Simulation as Session
 from .events import Event, Push, Reset, SetValue
+from .rider_loads import RiderLoads
 from .run_end import RunEnd
+from .scenario_choice import (
+    check_viewable,
+    library_scenario,
+    user_live_fields,
+    user_run,
+    user_settings,
+)
+from .scenario_menu import (
+    AIR_AND_POWER_FIELDS,
+    FREE_RIDE,
+    LIVE_FIELDS,
+    SCENARIOS,
+    SELF_STABILITY,
+    STEP_STEER,
+    TIME_TRIAL,
+    TYRE_SCENARIOS,
+    USER_SCENARIO,
+)
+from .settings import MODEL_FIELDS, Settings
+from .slider_limits import LIMITS, Limit
 from .snapshot import Snapshot, format_duration
 
-SELF_STABILITY = "Self-stability"
-
-MODEL_FIELDS = ("trail", "head_angle_deg", "rider_mass")
-"""Settings that change the model: the plant is rebuilt keeping its state."""
-
-
-@dataclass(frozen=True)
-class Limit:
-    """The range, step and unit of one setting, as its slider shows it."""
-
-    low: float
-    high: float
-    step: float
-    unit: str
-    label: str
-
-
-LIMITS: dict[str, Limit] = {
-    "trail": Limit(-0.10, 0.20, 0.005, "m", "Trail (m)"),
-    "head_angle_deg": Limit(60.0, 85.0, 0.5, "deg", "Head angle (deg)"),
-    "launch_speed": Limit(0.5, 12.0, 0.1, "m/s", "Launch speed (m/s)"),
-    "wind_speed": Limit(0.0, 20.0, 0.5, "m/s", "Wind speed (m/s)"),
-    "wind_from_deg": Limit(0.0, 360.0, 5.0, "deg", "Wind from (deg)"),
-    "power": Limit(0.0, 700.0, 5.0, "W", "Power (W)"),
-    "rider_mass": Limit(40.0, 120.0, 1.0, "kg", "Rider mass (kg)"),
-    "cda": Limit(0.15, 0.60, 0.005, "m^2", "CdA (m^2)"),
-}
-"""Slider ranges. Wind direction is where the wind blows from, clockwise from north."""
-
-
-@dataclass(frozen=True)
-class Settings:
-    """Everything the user can set, in SI units except the labelled degrees."""
-
-    scenario: str = SELF_STABILITY
-    trail: float = 0.08
-    head_angle_deg: float = 72.0
-    launch_speed: float = 5.0
-    wind_speed: float = 0.0
-    wind_from_deg: float = 0.0
-    power: float = 200.0
-    rider_mass: float = 70.0
-    cda: float = 0.37
-    launch_roll_rate: float = LAUNCH_ROLL_RATE
-
-    def with_value(self, name: str, value: Any) -> "Settings":
-        """A copy with ``name`` set to ``value``; ModelError for an unknown field or a value
-        outside its slider range (or not a finite number)."""
-        if name == "scenario":
-            if value not in SCENARIOS:
-                raise ModelError(f"unknown scenario (available: {', '.join(SCENARIOS)})",
-                                 field="scenario", value=value)
-            return replace(self, scenario=str(value))
-        if name not in LIMITS:
-            raise ModelError("not a setting", field=name, value=value)
-        try:
-            number = float(value)
-        except (TypeError, ValueError):
-            raise ModelError("must be a number", field=name, value=value) from None
-        limit = LIMITS[name]
-        if not math.isfinite(number) or not limit.low - 1e-9 <= number <= limit.high + 1e-9:
-            raise ModelError(f"must be between {limit.low} and {limit.high} {limit.unit}",
-                             field=name, value=value)
-        return replace(self, **{name: number})
+__all__ = ["FREE_RIDE", "LAUNCH_ROLL_RATE", "LIMITS", "LIVE_FIELDS", "MODEL_FIELDS",
+           "SCENARIOS", "SELF_STABILITY", "STEP_STEER", "TIME_TRIAL", "TYRE_SCENARIOS",
+           "USER_SCENARIO", "Limit", "PlantFactory", "RiderLoads", "Settings", "Simulation",
+           "Snapshot", "adjusted_model", "format_duration", "model_bodies"]
 
 
 def adjusted_model(model: Model, trail: float, head_angle_deg: float) -> Model:
@@ -122,71 +86,22 @@ def model_bodies(model: Model) -> list[RigidBody]:
 PlantFactory = Callable[..., Any]
 
 
-def default_plant_factory() -> PlantFactory:
-    """``workbench.plant.build_plant``; ModelError if the plant package is not there."""
-    try:
-        from ..plant import build_plant
-    except ImportError as error:
-        raise ModelError(f"the multibody plant is not available ({error})",
-                         field="plant") from None
-    return build_plant
-
-
-FREE_RIDE = "Free ride"
-STEP_STEER = "Step steer"
-TIME_TRIAL = "Time trial"
-
-SCENARIOS: tuple[str, ...] = (SELF_STABILITY, STEP_STEER, TIME_TRIAL, FREE_RIDE)
-"""Scenario menu: only scenarios whose physics is modelled."""
-
-LIVE_FIELDS: dict[str, tuple[str, ...]] = {
-    SELF_STABILITY: ("trail", "head_angle_deg", "launch_speed"),
-    FREE_RIDE: ("trail", "head_angle_deg", "launch_speed", "wind_speed", "wind_from_deg",
-                "power", "cda"),
-    STEP_STEER: ("trail", "head_angle_deg", "launch_speed", "wind_speed", "wind_from_deg",
-                 "power", "cda"),
-    TIME_TRIAL: ("trail", "head_angle_deg", "launch_speed", "wind_speed", "wind_from_deg",
-                 "power", "cda"),
-}
-"""Settings each scenario models (the others are shown disabled)."""
-
-TYRE_SCENARIOS = (FREE_RIDE, STEP_STEER, TIME_TRIAL)
-"""Scenarios on the tyre plant (slip-based tyre forces, paper §6) rather than rolling."""
-
-class RiderLoads:
-    """The riding scenarios' tyres, rider and air, as the run built them
-    (``workbench.scenario.build``): the slip-based tyre forces (paper §6), the balance or
-    path-following steer torque (paper §3.5), constant crank power (torque P / omega), the
-    gears, and drag with a steady wind at the centre of pressure (F = 1/2 rho CdA |v_a| v_a,
-    paper §5.3); ``update`` carries the sliders' power, CdA and wind over to them."""
-
-    def __init__(self, rig: Any, settings: Settings) -> None:
-        self.tyres, self.balance, self.steering = rig.tyres, rig.balance, rig.steering
-        self.power, self.air, self.gears = rig.power, rig.aero, rig.gears
-        self.update(settings)
-
-    def update(self, settings: Settings) -> None:
-        """Take the power, CdA and wind of ``settings`` from the next step on."""
-        self.power.power = float(settings.power)
-        self.air.cda = float(settings.cda)
-        self.air.wind = Wind.constant(settings.wind_speed, settings.wind_from_deg)
-
-    def readouts(self) -> dict[str, str]:
-        """Gear, power delivered, air speed and drag, for the readout table."""
-        return {"Gear": self.gears.gear, "Power": f"{self.power.last_power:.0f} W",
-                "Air speed": f"{self.air.apparent_speed:.2f} m/s",
-                "Drag": f"{float(np.linalg.norm(self.air.force)):.1f} N"}
-
-
 class Simulation:
-    """A plant for the current scenario and settings, with events applied between steps."""
+    """A plant for the current scenario and settings, with events applied between steps.
+
+    ``user_scenario`` (a ``Scenario`` on ``model``, its own model resolved) adds "Your
+    scenario" to the menu, selected at the start unless ``settings`` say otherwise; ModelError
+    (naming the field) for one the page cannot run (``check_viewable``)."""
 
     def __init__(self, model: Model, *, settings: Settings | None = None, dt: float = 0.001,
                  plant_factory: PlantFactory | None = None,
                  on_model_change: Callable[[Model], None] = lambda model: None,
-                 course: Any = None) -> None:
+                 course: Any = None, user_scenario: Scenario | None = None) -> None:
         self.base_model = model
         self.course = course
+        self.user_scenario = None if user_scenario is None else check_viewable(user_scenario)
+        self.edited: set[str] = set()
+        """The settings moved on the user's scenario (``scenario_choice.user_run``)."""
         self.prediction: tuple[tuple[float, ...], float] | None = None
         self.finished_time: float | None = None
         self.pending_model: Model | None = None
@@ -195,13 +110,18 @@ class Simulation:
         self.settings = settings or Settings(
             trail=trail, head_angle_deg=head,
             rider_mass=rider_mass_of(model) or Settings.rider_mass)
+        if settings is None and self.user_scenario is not None:
+            self.settings = replace(user_settings(self.user_scenario, self.settings),
+                                    scenario=USER_SCENARIO)
         self.base_dt = dt
-        self.plant_factory = plant_factory or default_plant_factory()
+        self.plant_factory = plant_factory or build_plant
         self.on_model_change = on_model_change
         self.model = model
         self.pushes: list[LateralPush] = []
         self.session: Session | None = None
         self.rider: RiderLoads | None = None
+        self.road: Any = None
+        """The run's road surface (``workbench.scenario.build.road_surface``)."""
         self.time_offset = 0.0
         self.distance = 0.0
         self.end = RunEnd()
@@ -231,28 +151,25 @@ class Simulation:
         """The plant's time step (s): ``dt``, or the course ride's own on a time trial."""
         return float(self.plant.dt) if self.plant is not None else self.base_dt
 
+    @property
+    def scenarios(self) -> tuple[str, ...]:
+        """The menu: "Your scenario" first when there is one, then the library's."""
+        return SCENARIOS if self.user_scenario is None else (USER_SCENARIO,) + SCENARIOS
+
+    @property
+    def on_user_scenario(self) -> bool:
+        """True while the user's own scenario is selected."""
+        return self.settings.scenario == USER_SCENARIO and self.user_scenario is not None
+
     def scenario_for(self, model: Model, initial: InitialState | None = None) -> Scenario:
-        """The library scenario (``workbench.scenario.library``) of the current settings on
-        ``model``, launched at the launch speed (and roll rate) or in ``initial``."""
-        settings = self.settings
-        name = settings.scenario
-        wind = Wind.constant(settings.wind_speed, settings.wind_from_deg)
-        if name == TIME_TRIAL:
-            if self.course is None:
-                raise ModelError("the time trial needs a course (--course FILE)",
-                                 field="scenario", value=TIME_TRIAL)
-            scenario = library.time_trial(model, self.course, speed=settings.launch_speed,
-                                          power=settings.power, cda=settings.cda, wind=wind,
-                                          dt=max(self.base_dt, COURSE_DT))
-        elif name == SELF_STABILITY:
-            scenario = library.self_stability(model, speed=settings.launch_speed,
-                                              roll_rate=settings.launch_roll_rate,
-                                              dt=self.base_dt)
-        else:
-            ride = library.step_steer if name == STEP_STEER else library.free_ride
-            scenario = ride(model, speed=settings.launch_speed, power=settings.power,
-                            cda=settings.cda, wind=wind, roll_rate=settings.launch_roll_rate,
-                            dt=self.base_dt)
+        """The scenario of the current settings on ``model``: the library's
+        (``workbench.gui.scenario_choice.library_scenario``) or the user's with the moved
+        sliders (``user_run``), launched as it says or in ``initial``."""
+        if self.on_user_scenario:
+            scenario = user_run(self.user_scenario, self.settings, model, self.edited)
+            return scenario if initial is None else replace(scenario, initial=initial)
+        scenario = library_scenario(self.settings, model, course=self.course,
+                                    dt=self.base_dt)
         return scenario if initial is None else replace(scenario, initial=initial)
 
     def _build(self, model: Model, initial: InitialState | None = None) -> Any:
@@ -262,7 +179,9 @@ class Simulation:
         self.session = Session(self.scenario_for(model, initial),
                                plant_factory=self.plant_factory)
         rig = self.session.rig
-        self.rider = RiderLoads(rig, self.settings) if rig.tyres is not None else None
+        self.road = road_surface(rig.scenario, rig.course)
+        riding = rig.tyres is not None or rig.power is not None
+        self.rider = RiderLoads(rig, self.settings, self._carried_fields()) if riding else None
         return self.session.plant
 
     def predicted_finish(self) -> float | None:
@@ -282,10 +201,19 @@ class Simulation:
             self.prediction = (key, result.time_s if result.finished else math.nan)
         return self.prediction[1]
 
+    def _carried_fields(self) -> tuple[str, ...]:
+        """The air and power settings a run takes from the sliders: all of them on a library
+        scenario, only the moved ones on the user's."""
+        if self.on_user_scenario:
+            return tuple(f for f in AIR_AND_POWER_FIELDS if f in self.edited)
+        return AIR_AND_POWER_FIELDS
+
     @property
     def live_fields(self) -> tuple[str, ...]:
         """The settings the current scenario models (rider mass when there is a rider)."""
         rider = ("rider_mass",) if rider_mass_of(self.base_model) is not None else ()
+        if self.on_user_scenario:
+            return user_live_fields(self.user_scenario) + rider
         return LIVE_FIELDS[self.settings.scenario] + rider
 
     @property
@@ -358,10 +286,12 @@ class Simulation:
         slider moves costs one rebuild, not one each (a riding rebuild solves the balance
         controller's Riccati equations at every design speed)."""
         if isinstance(event, SetValue):
-            settings = self.settings.with_value(event.field, event.value)
+            settings = self.settings.with_value(event.field, event.value, self.scenarios)
             if settings.scenario == TIME_TRIAL and self.course is None:
                 raise ModelError("the time trial needs a course (--course FILE)",
                                  field="scenario", value=TIME_TRIAL)
+            if self.on_user_scenario and event.field != "scenario":
+                self._edit_user_scenario(event)
             if event.field in MODEL_FIELDS:
                 model = self._model_for(settings)
                 self.on_model_change(model)
@@ -370,7 +300,7 @@ class Simulation:
             if event.field in ("scenario", "launch_speed"):
                 self.pending_reset = True
             elif self.rider is not None:
-                self.rider.update(settings)
+                self.rider.update(settings, self._carried_fields())
         elif isinstance(event, Reset):
             self.pending_reset = True
         elif isinstance(event, Push):
@@ -382,6 +312,19 @@ class Simulation:
             self.pushes = [p for p in self.pushes if p.active(time, dt)]
             self.pushes.append(push)
             self.plant.add_load(push)
+
+    def _edit_user_scenario(self, event: SetValue) -> None:
+        """Note a slider moved on the user's scenario; ModelError for one that does not apply
+        to it. A new model re-runs it from its start (its pushes, power trace and wind
+        profile are timed from there)."""
+        if event.field not in self.live_fields:
+            raise ModelError("does not apply to your scenario (its rider does not ride the "
+                             "crank power against drag)" if event.field in
+                             AIR_AND_POWER_FIELDS else "does not apply to your scenario",
+                             field=event.field, value=event.value)
+        self.edited.add(event.field)
+        if event.field in MODEL_FIELDS:
+            self.pending_reset = True
 
     def flush(self) -> None:
         """Carry out a pending reset or rebuild (see ``apply``).
@@ -421,7 +364,9 @@ class Simulation:
         moved = np.asarray(self.plant.position, dtype=float)[:2] - before
         self.distance += float(np.hypot(*moved))
         self.end.after_step(self.plant, self.time, moved, self.time - start)
-        if self.settings.scenario == TIME_TRIAL and self.session.status == "finished":
+        if self.settings.scenario == TIME_TRIAL and self.session.status == "finished" or \
+                self.on_user_scenario and not self.session.running and \
+                self.plant.status == "running":
             self.finished_time = self.time
 
     @property
@@ -446,7 +391,9 @@ class Simulation:
                    for c in contacts}
         camber = {c.wheel: float(c.camber) for c in contacts}
         slip = {"front": 0.0, "rear": 0.0}
-        tyre_forces = self.rider.tyres.forces if self.rider else {}
+        pushes = [p for p in self.pushes + self.session.rig.pushes
+                  if p.active(plant.time, plant.dt)]
+        tyre_forces = self.rider.tyres.forces if self.rider and self.rider.tyres else {}
         if tyre_forces:
             for k, c in enumerate(contacts):
                 f = tyre_forces.get(c.wheel)
@@ -467,7 +414,8 @@ class Simulation:
             yaw=float(plant.yaw), position=np.asarray(plant.position, dtype=float).copy(),
             distance=self.distance,
             cadence_rpm=float(getattr(plant, "crank_rate", 0.0)) * 60.0 / (2 * math.pi),
-            pushing=any(p.active(plant.time, plant.dt) for p in self.pushes),
+            pushing=bool(pushes), push_force=sum(p.force_n for p in pushes),
+            road_height=float(self.road.height(*np.asarray(plant.position, dtype=float)[:2])),
             readouts=self._readouts(),
             stop_time=math.nan if self.end.stop_time is None else self.end.stop_time,
             lateral_force=(lateral.get("front", 0.0), lateral.get("rear", 0.0)),

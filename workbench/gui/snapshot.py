@@ -17,7 +17,9 @@ class Snapshot:
     ``contact_points``; ``lateral_force`` and ``camber`` are (front, rear): the force along
     each wheel's lateral direction and the wheel's camber (rad, positive leaning right);
     ``slip`` the slip angles (rad, zero on the rolling plant). On the tyre plant the forces
-    are the tyre model's.
+    are the tyre model's. ``pushing`` is True while a push acts (the page's or the
+    scenario's), ``push_force`` their sum (N, positive to the bicycle's left);
+    ``road_height`` is the road's height under the rear contact (m).
     """
 
     time: float
@@ -44,6 +46,8 @@ class Snapshot:
     readouts: dict[str, str] = field(default_factory=dict)
     stop_time: float = math.nan
     """When the run stopped (fell, blew up), in its own clock; NaN while running."""
+    push_force: float = 0.0
+    road_height: float = 0.0
 
 
 def format_duration(seconds: float) -> str:

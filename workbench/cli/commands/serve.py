@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ...gui.binding import DEFAULT_HOST, check_host
-from ...gui.simulation import SCENARIOS, SELF_STABILITY
+from ...gui.scenario_menu import SCENARIOS, SELF_STABILITY
 from ..flags import checked, number
 
 
