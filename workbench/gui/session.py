@@ -34,6 +34,7 @@ from .mode_animation import ModeAnimation
 from .pacing_panel import PacingControls, WPrimePlot
 from .plot_views import PlotViews
 from .plots import EigenPlot, TimeSeriesPlot
+from .road_view import RoadView
 from .scenario_menu import TIME_TRIAL, TYRE_SCENARIOS
 from .scene import Scene
 from .simulation import Simulation
@@ -97,6 +98,7 @@ class Session:
         self.pacing = PacingControls(gui, self.events, simulation)
         gui.main_panel.dock_right()
         self.scene = Scene(target)
+        self.road_view = RoadView(target.scene)
         self.plots_panel = gui.add_panel()
         with self.plots_panel.add_tab("Plots"):
             self.roll_steer = TimeSeriesPlot(gui, "Roll and steer (deg)", ("roll", "steer"),
@@ -236,6 +238,7 @@ class Session:
                                             self.simulation.live_fields)
                 self.pacing.show(self.simulation)
             self.scene.update(snapshot)
+            self.road_view.frame(self.simulation)
             self.views.frame(snapshot)
             self.plot_views.frame(self.simulation.settings.scenario,
                                   self.simulation.course is not None)
@@ -274,7 +277,9 @@ class Session:
     def _show_state(self, snapshot: Snapshot, stats: LoopStats) -> None:
         """The status line: running, paused or fallen, and a refused value for a while."""
         if snapshot.status == "finished":
-            line = (f"**Finished** the course in {format_duration(snapshot.time)}. "
+            ridden = "the course" if self.simulation.settings.scenario == TIME_TRIAL else \
+                "the run"
+            line = (f"**Finished** {ridden} in {format_duration(snapshot.time)}. "
                     "Press **Reset** to ride it again.")
         elif snapshot.status != "running":
             what = "fallen" if snapshot.status == "fallen" else "diverged"
