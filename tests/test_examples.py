@@ -90,9 +90,11 @@ def test_example_05_fit_aero(capsys, monkeypatch):
 
 
 def test_example_06_serve(capsys, monkeypatch):
-    """``workbench.serve(plant)`` shows the user's own plant (not a copy) and stops after
+    """``workbench.serve(scenario)`` opens on "Your scenario", runs the scenario file's own
+    run (its 10 N push at 0.5 s, scenarios/benchmark_sine_road.toml) and stops after
     ``--seconds``."""
     out = run_example("06_viewing_your_scenario_live.py",
-                      ["--seconds", "0.5", "--port", str(free_port())], capsys, monkeypatch)
+                      ["--seconds", "1.5", "--port", str(free_port())], capsys, monkeypatch)
     assert "Cycling dynamics workbench: open http://127.0.0.1:" in out
-    assert "the plant shown was yours: True" in out
+    assert "served 'Your scenario' (benchmark on a sine road)" in out
+    assert "pushes at [0.5] s" in out

@@ -23,6 +23,7 @@ from workbench.gui.pacing_ride import PacingSettings
 from workbench.gui.scenario_menu import SCENARIOS, USER_SCENARIO
 from workbench.gui.serve import serve
 from workbench.gui.settings import Settings
+from workbench.plant import build_plant
 from workbench.scenario.parts import AccurateStepping
 from workbench.scenario.scenario import Scenario
 from workbench.scenario.simulation import run
@@ -166,3 +167,15 @@ def test_a_scenario_the_page_cannot_run_is_one_modelerror_naming_the_field():
     with pytest.raises(ModelError, match="no duration|duration"):
         serve(replace(scenario, stepper=Scenario().stepper, duration=0.0), port=port,
               block=False)
+
+
+def test_serve_still_shows_your_own_plant():
+    """``workbench.serve(plant)`` (what example 06 showed before it served a scenario): the
+    first run is the user's plant object itself, in presenter mode."""
+    plant = build_plant("benchmark", dt=0.001)
+    bench = serve(plant, port=free_port(), block=False)
+    try:
+        assert bench.simulation.plant is plant
+        assert bench.simulation.scenarios == SCENARIOS  # no "Your scenario" for a plant
+    finally:
+        bench.stop()

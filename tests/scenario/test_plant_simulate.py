@@ -55,14 +55,39 @@ def test_simulate_returns_the_time_series():
 def test_shipped_scenarios_parse():
     """Every example scenario under scenarios/ is a valid scenario file; each is run and its
     comment's claim checked: benchmark_fig4, benchmark_push and benchmark_slow_fall in
-    tests/plant/test_plant_nonlinear.py, the other two below."""
+    tests/plant/test_plant_nonlinear.py, the other three below."""
     files = sorted(SCENARIOS.glob("*.toml"))
     assert [path.stem for path in files] == [
         "benchmark_fig4", "benchmark_push", "benchmark_sine_road", "benchmark_slow_fall",
-        "road59_undulating_course"]
+        "road59_gusts_on_tyres", "road59_undulating_course"]
     for path in files:
         scenario = Scenario.from_toml(path)
         assert scenario.duration > 0
+
+
+def test_shipped_gusts_scenario_runs_under_workbench_simulate(tmp_path, capsys):
+    """``scenarios/road59_gusts_on_tyres.toml`` (a power trace, a wind profile, a tyre
+    change: docs/scenarios.md) under ``workbench simulate``, cut to 1.2 s: it finishes, the
+    crank power of each step is the trace's at the step's start (150 W, the ramp to 400 W
+    from 0.5 s to 1 s: 274 W at 0.748 s), the stiffer tyres are the model's with the change,
+    and the balance controller keeps it within 2 deg of upright in the rising crosswind."""
+    path = SCENARIOS / "road59_gusts_on_tyres.toml"
+    scenario = Scenario.from_toml(path)
+    assert scenario.contact.changes == (("cornering_stiffness_per_load", 12.0),)
+    assert scenario.environment.wind.kind != "constant"
+    short = tmp_path / "gusts.toml"
+    short.write_text(path.read_text().replace("duration = 12.0", "duration = 1.2"))
+    out = tmp_path / "gusts.csv"
+    assert main(["simulate", str(short), "--out", str(out), "--quiet"]) == 0
+    assert "finished" in capsys.readouterr().out
+    frame = pd.read_csv(out).set_index("t")
+    assert frame.index[-1] == pytest.approx(1.2)
+    trace = scenario.rider.power
+    for t in (0.5, 0.75, 1.0, 1.2):
+        row = frame.iloc[int(np.argmin(np.abs(frame.index - t)))]
+        assert row["power"] == pytest.approx(trace(row.name - scenario.dt), rel=1e-9)
+    assert trace(0.748) == pytest.approx(274.0)
+    assert np.degrees(frame["roll"].abs().max()) < 2.0
 
 
 def test_shipped_sine_road_scenario_rides_the_corrugation():
