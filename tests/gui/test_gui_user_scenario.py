@@ -15,6 +15,7 @@ import pytest
 from tab_client import TabClient
 from waiting import free_port, wait_for
 
+from workbench.cli import main as cli
 from workbench.core.errors import ModelError
 from workbench.core.paths import SCENARIOS_DIR
 from workbench.gui.app import Workbench, WorkbenchOptions
@@ -179,3 +180,20 @@ def test_serve_still_shows_your_own_plant():
         assert bench.simulation.scenarios == SCENARIOS  # no "Your scenario" for a plant
     finally:
         bench.stop()
+
+
+def test_launch_scenario_file_flag_serves_it_and_refuses_a_bad_one(capsys, tmp_path):
+    """``workbench serve --scenario-file`` (and so ``launch.py``, which takes the same flags)
+    serves the file on "Your scenario"; a missing file or an accurate-stepper scenario is one
+    line, exit status 2, before any server starts."""
+    port = str(free_port())
+    assert cli.main(["serve", "--scenario-file", str(SINE_PUSH), "--port", port,
+                     "--seconds", "0"]) == 0
+    assert "Cycling dynamics workbench: open http://127.0.0.1:" in capsys.readouterr().out
+    accurate = tmp_path / "accurate.toml"
+    accurate.write_text(SINE_PUSH.read_text().replace('stepper = "fast"',
+                                                      'stepper = "accurate"'))
+    for path, words in ((tmp_path / "none.toml", "none.toml"), (accurate, "stepper")):
+        assert cli.main(["serve", "--scenario-file", str(path), "--port", port]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and words in err and "Traceback" not in err

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ...gui.binding import DEFAULT_HOST, check_host
-from ...gui.scenario_menu import SCENARIOS, SELF_STABILITY
+from ...gui.scenario_menu import SCENARIOS, SELF_STABILITY, USER_SCENARIO
 from ..flags import checked, number
 
 
@@ -33,8 +33,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--course", default=None,
                         help="course file (GPX, TCX, FIT, CSV) for the time-trial scenario "
                              "(default courses/undulating_2_5_mile.csv)")
-    parser.add_argument("--scenario", default=SELF_STABILITY, choices=SCENARIOS,
-                        help=f"scenario to start (default {SELF_STABILITY})")
+    parser.add_argument("--scenario", default=None, choices=SCENARIOS + (USER_SCENARIO,),
+                        help=f"scenario to start (default {SELF_STABILITY}, or "
+                             f"{USER_SCENARIO!r} with --scenario-file)")
+    parser.add_argument("--scenario-file", metavar="PATH.toml", default=None,
+                        help=f"a scenario file of your own (docs/scenarios.md): the menu gets "
+                             f"{USER_SCENARIO!r}, which runs it live on the model it names "
+                             "(--model is then not used)")
     parser.add_argument("--max-sessions", type=number("max_sessions", "--max-sessions"),
                         default=None,
                         help="most simulations at once, one per browser tab (default: two per "
@@ -50,8 +55,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Start the workbench, print the URL, serve until interrupted (or ``--seconds``)."""
     from ...gui.serve import serve  # viser and the plant: only for this command
+    from ...scenario.scenario import Scenario
 
-    serve(args.model, host=args.host, port=args.port, scenario=args.scenario,
+    subject = args.model if args.scenario_file is None else \
+        Scenario.from_toml(args.scenario_file)
+    serve(subject, host=args.host, port=args.port, scenario=args.scenario,
           course=args.course, seconds=args.seconds, shared=args.shared,
           max_sessions=args.max_sessions)
     return 0
