@@ -1,7 +1,7 @@
 """Start the browser workbench with the default model and scenario: ``python launch.py``.
 
 Takes the same flags as ``workbench serve`` (--host, --port, --model, --course, --scenario,
---max-sessions, --shared).
+--max-sessions, --shared, --scenario-file).
 """
 
 from __future__ import annotations
