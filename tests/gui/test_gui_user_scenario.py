@@ -21,6 +21,7 @@ from workbench.core.paths import SCENARIOS_DIR
 from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.events import Reset, SetValue
 from workbench.gui.pacing_ride import PacingSettings
+from workbench.gui.road_view import RoadView, ribbon, road_centre_line
 from workbench.gui.scenario_menu import SCENARIOS, USER_SCENARIO
 from workbench.gui.serve import serve
 from workbench.gui.settings import Settings
@@ -197,3 +198,29 @@ def test_launch_scenario_file_flag_serves_it_and_refuses_a_bad_one(capsys, tmp_p
         assert cli.main(["serve", "--scenario-file", str(path), "--port", port]) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and words in err and "Traceback" not in err
+
+
+def test_the_user_scenarios_road_is_drawn_while_it_is_selected():
+    """The sine road is drawn as a ribbon at the road's height (2 mm below it) along the
+    start heading, over the distance the run covers and more; choosing a library scenario
+    removes it."""
+    bench = presenter(Scenario.from_toml(SINE_PUSH).with_duration(1.0))
+    try:
+        simulation = bench.simulation
+        view = RoadView(bench.server.scene)
+        view.frame(simulation)
+        assert view.node is not None
+        line, heading = road_centre_line(simulation.road, None, start=(0.0, 0.0),
+                                         heading=0.0, length=16.0)
+        assert line[-1, 0] >= 16.0 and np.all(heading == 0.0)
+        assert line[:, 2] == pytest.approx(0.005 * np.sin(np.pi * line[:, 0]) - 0.002,
+                                           abs=1e-12)
+        mesh = ribbon(line, heading)
+        assert mesh.vertices[0::2, 1] == pytest.approx(1.5) and len(mesh.faces) == \
+            2 * (len(line) - 1)
+        simulation.apply(SetValue("scenario", SCENARIOS[0]))
+        simulation.flush()
+        view.frame(simulation)
+        assert view.node is None and view.drawn is None
+    finally:
+        bench.stop()

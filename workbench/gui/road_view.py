@@ -26,6 +26,9 @@ SPACING = 0.1
 MAX_LENGTH = 400.0
 """Longest ribbon (m) of a surface without a course."""
 
+BEHIND = 10.0
+"""The ribbon starts this far (m) behind the start."""
+
 BELOW = 0.002
 """The ribbon is drawn this far (m) below the road, so the tyres show on it."""
 
@@ -61,7 +64,8 @@ def road_centre_line(surface: Any, course: Any, *, start: tuple[float, float],
         return np.stack([x, y, z], axis=1), np.asarray(course.heading, dtype=float)
     if isinstance(surface, FlatRoad):
         return None
-    s = np.arange(-10.0, min(length, MAX_LENGTH) + SPACING, SPACING)
+    end = min(length, MAX_LENGTH)
+    s = np.linspace(-BEHIND, end, int(math.ceil((end + BEHIND) / SPACING)) + 1)
     x = start[0] + s * math.cos(heading)
     y = start[1] + s * math.sin(heading)
     z = np.array([surface.height(a, b) for a, b in zip(x, y)]) - BELOW
