@@ -10,6 +10,7 @@ SwiftShader, no background networking; wait until "Connecting..." is gone.
 from __future__ import annotations
 
 import base64
+import math
 import os
 import re
 import time
@@ -19,7 +20,7 @@ from urllib.parse import urlparse
 import numpy as np
 import pytest
 from chromium import CHROMIUM, CHROMIUM_ARGS, PAGES  # noqa: F401 (also for other files)
-from waiting import free_port, wait_for
+from waiting import free_port, wait_for, wait_for_text
 
 from workbench.gui.events import SetValue
 from workbench.gui.loop import IDLE_PUBLISH_PERIOD
@@ -67,7 +68,7 @@ def open_page(browser, workbench, requests: list[str] | None = None, *,
     page.goto(workbench.url)
     page.wait_for_function("() => document.body && document.body.innerText.length > 0 && "
                            "!document.body.innerText.includes('Connecting...')",
-                           timeout=OPEN_TIMEOUT_MS)
+                           timeout=OPEN_TIMEOUT_MS, polling=250)
     page.get_by_text("Trail (m)").first.wait_for(timeout=OPEN_TIMEOUT_MS)
     return page
 
@@ -148,10 +149,15 @@ def test_trail_slider_changes_the_model_and_the_weave_speed_shown(browser, workb
                       and shared.eigen_result)
     new_weave = f"Weave speed {result.weave_speed:.2f} m/s"
     assert new_weave != "Weave speed 4.29 m/s"
-    marker = shared.eigen_plot.last_sent[5]
-    speeds = shared.eigen_plot.last_sent[0]
-    assert speeds[np.nanargmin(np.abs(marker))] == pytest.approx(result.weave_speed)
-    page.wait_for_function(f"document.body.innerText.includes({new_weave!r})", timeout=20000)
+
+    def marked_weave_speed() -> float:
+        """The speed under the plot's weave marker (column 5) in the data last sent: the
+        sweep's result is stored before the plot, drawn on viser's loop, is sent."""
+        sent = shared.eigen_plot.last_sent
+        return float(sent[0][np.nanargmin(np.abs(sent[5]))]) if len(sent) > 5 else math.nan
+
+    wait_for(lambda: marked_weave_speed() == pytest.approx(result.weave_speed), timeout=30.0)
+    wait_for_text(page, new_weave, 20000)
     set_slider(page, "Trail (m)", 0.08)
     wait_for(lambda: abs(workbench.simulation.model.benchmark.c - 0.08) < 1e-12)
     page.close()
@@ -197,9 +203,10 @@ def test_extreme_sliders_never_crash_or_freeze_the_server(browser, workbench, pa
     workbench.events.post(SetValue("wind_speed", 20.0))  # disabled in the page: no aero yet
     page.get_by_role("button", name="Push (10 N, 0.1 s)").click()
     workbench.events.post(SetValue("head_angle_deg", 95.0))  # beyond the slider: refused
-    page.wait_for_function("document.body.innerText.includes('Refused')", timeout=20000)
+    wait_for_text(page, "Refused", 20000)
     page.wait_for_function("document.body.innerText.includes('has fallen') || "
-                           "document.body.innerText.includes('has diverged')", timeout=20000)
+                           "document.body.innerText.includes('has diverged')",
+                           timeout=20000, polling=250)
     assert_still_publishing(workbench)
     assert "Press Reset" in page.evaluate("document.body.innerText")
     # Free ride on a rideable bicycle (geometry back to road values, launched at a speed its

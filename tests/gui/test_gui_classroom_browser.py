@@ -26,6 +26,7 @@ from test_gui_browser import (
     set_slider,
     wait_for,
 )
+from waiting import wait_for_text
 
 from workbench.gui.app import Workbench, WorkbenchOptions
 
@@ -88,7 +89,7 @@ def click_answered_within(page, button: str, text: str) -> float:
     """Seconds from clicking ``button`` until the page shows ``text``."""
     start = time.monotonic()
     press(page, button)
-    page.wait_for_function(f"document.body.innerText.includes({text!r})", timeout=20000)
+    wait_for_text(page, text, 20000)
     return time.monotonic() - start
 
 
@@ -104,14 +105,14 @@ def test_fall_change_the_trail_reset_runs_the_new_bicycle(browser, classroom, pa
     set_slider(page, "Trail (m)", -0.1)
     wait_for(lambda: session.simulation.settings.trail == -0.1)
     press(page, "Reset")  # relaunched with its roll rate
-    page.wait_for_function("document.body.innerText.includes('has fallen')", timeout=90000)
+    wait_for_text(page, 'has fallen', 90000)
     set_slider(page, "Trail (m)", 0.04)
     wait_for(lambda: abs(session.simulation.model.benchmark.c - 0.04) < 1e-12)
     result = wait_for(lambda: session.eigen_model is session.simulation.model
                       and session.eigen_result)
     new_weave = f"Weave speed {result.weave_speed:.2f} m/s"
     assert new_weave != "Weave speed 4.29 m/s"
-    page.wait_for_function(f"document.body.innerText.includes({new_weave!r})", timeout=20000)
+    wait_for_text(page, new_weave, 20000)
     assert "Traceback" not in page_text(page) and "Refused" not in page_text(page)
     press(page, "Reset")
     wait_for(lambda: session.simulation.running and session.simulation.time > 0.3)
@@ -144,7 +145,7 @@ def test_paused_then_fallen_for_a_minute_the_page_stays_light_and_answers(
     set_slider(page, "Trail (m)", -0.1)
     wait_for(lambda: session.simulation.settings.trail == -0.1)
     press(page, "Reset")  # relaunched with its roll rate
-    page.wait_for_function("document.body.innerText.includes('has fallen')", timeout=90000)
+    wait_for_text(page, 'has fallen', 90000)
     start = time.monotonic()
     time.sleep(STILL_SECONDS)
     fallen = [size for when, size in frames if when >= start]
@@ -180,8 +181,8 @@ def test_two_tabs_have_their_own_trail_and_a_closed_tab_frees_its_simulation(
                       and second_session.eigen_model is second_session.simulation.model
                       else None)]
     assert weave[0] != weave[1]
-    first.wait_for_function(f"document.body.innerText.includes({weave[0]!r})", timeout=90000)
-    second.wait_for_function(f"document.body.innerText.includes({weave[1]!r})", timeout=90000)
+    wait_for_text(first, weave[0], 90000)
+    wait_for_text(second, weave[1], 90000)
     sessions_before = len(classroom.sessions)
     first.close()
     wait_for(lambda: len(classroom.sessions) == sessions_before - 1 and
@@ -199,8 +200,7 @@ def test_a_tab_beyond_the_limit_reads_that_the_server_is_full(browser, pages):
         page = browser.new_page(viewport={"width": 500, "height": 400})
         PAGES.append(page)
         page.goto(bench.url)
-        page.wait_for_function("document.body.innerText.includes('The server is full')",
-                               timeout=90_000)
+        wait_for_text(page, 'The server is full', 90_000)
         assert "Trail (m)" not in page_text(page)
     finally:
         occupant.close()

@@ -90,10 +90,10 @@ def test_pin_then_moving_the_trail_shows_both_eigenvalue_curves(browser, bench, 
     set_slider(page, "Trail (m)", 0.12)
     wait_for(lambda: "+0.040" in session.views.pin.table.content, timeout=60.0)
     page.wait_for_function("document.body.innerText.includes('+0.040')",
-                           timeout=OPEN_TIMEOUT_MS)
+                           timeout=OPEN_TIMEOUT_MS, polling=250)
     show_tab(page, "Plots", "Fixed roll scale", role="checkbox")
     page.wait_for_function("document.body.innerText.includes('pinned weave')",
-                           timeout=OPEN_TIMEOUT_MS)
+                           timeout=OPEN_TIMEOUT_MS, polling=250)
     plot = session.eigen_plot
     wait_for(lambda: len(plot.last_sent) == 15 and plot.result is session.eigen_result)
     assert abs(session.eigen_model.benchmark.c - 0.12) < 1e-12

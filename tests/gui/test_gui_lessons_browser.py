@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from test_gui_browser import CHROMIUM, OPEN_TIMEOUT_MS, capture, free_port, open_page, wait_for
+from waiting import wait_for_text
 
 from workbench import load_model
 from workbench.core.paths import STATIC_DIR
@@ -94,16 +95,14 @@ def test_each_lesson_opens_sets_its_scenario_and_checks_answers(browser, bench, 
         choose(page, current, label)
         current = label
         wait_for(lambda: bench.simulation.settings.scenario == lesson.scenario, timeout=60.0)
-        page.wait_for_function(f"document.body.innerText.includes({lesson.title!r})",
-                               timeout=60_000)
+        wait_for_text(page, lesson.title, 60_000)
         visible(page.locator(f"input.mantine-Select-input[value={lesson.scenario!r}]")
                 ).wait_for(timeout=60_000)
         key, check = check_key(lesson, 0), lesson.checks[0]
         measured = tab.measure(key)  # the tyre-plant checks take a while, once
         answer(page, key, check.unit, measured)
         wait_for(lambda: tab.verdicts[key].content.startswith("**Right**"), timeout=60.0)
-        page.wait_for_function("document.body.innerText.includes('Right: you said')",
-                               timeout=60_000)
+        wait_for_text(page, 'Right: you said', 60_000)
         if update:
             page.evaluate("""() => [...document.querySelectorAll('p')].filter(p =>
                 p.innerText.startsWith('Right: you said') && p.offsetParent)
@@ -113,8 +112,7 @@ def test_each_lesson_opens_sets_its_scenario_and_checks_answers(browser, bench, 
             capture(page, LESSON_SHOTS / f"{name}.png")
         answer(page, key, check.unit, measured + 2 * check.tolerance)
         wait_for(lambda: tab.verdicts[key].content.startswith("**Not quite**"), timeout=60.0)
-        page.wait_for_function("document.body.innerText.includes('Not quite: you said')",
-                               timeout=60_000)
+        wait_for_text(page, 'Not quite: you said', 60_000)
     page.close()
 
 
@@ -168,7 +166,7 @@ def test_animate_weave_at_5_mps_moves_roll_and_steer(browser, bench, pages):
             np.min(np.hypot(*(clip - drawn).T)) < math.radians(0.5)
 
     wait_for(page_shows_the_mode, timeout=60.0, interval=0.5)
-    page.wait_for_function("document.body.innerText.includes('0.711 Hz')", timeout=30_000)
+    wait_for_text(page, '0.711 Hz', 30_000)
     press(visible(page.get_by_role("button", name="Stop", exact=True)))
     wait_for(lambda: not bench.loop.paused and not scene.held, timeout=30.0)
     page.close()
@@ -210,10 +208,9 @@ def test_title_help_and_the_skates_drawing_in_the_page(browser, bench, pages):
     wait_for(lambda: bench.shared.linear_model is not None, timeout=30.0)
     press(visible(page.get_by_role("button", name="Animate", exact=True)))
     has_drawing = f"() => !!window.__viserMutable.nodeRefFromName[{DRAWING_NODE!r}]"
-    page.wait_for_function(has_drawing, timeout=60_000)
-    page.wait_for_function("document.body.innerText.includes('on a drawing of it')",
-                           timeout=30_000)
+    page.wait_for_function(has_drawing, timeout=60_000, polling=250)
+    wait_for_text(page, 'on a drawing of it', 30_000)
     press(visible(page.get_by_role("button", name="Stop", exact=True)))
-    page.wait_for_function(f"() => !({has_drawing})()", timeout=60_000)
+    page.wait_for_function(f"() => !({has_drawing})()", timeout=60_000, polling=250)
     bench.shared.lessons.open("a_self_stability")
     page.close()

@@ -61,7 +61,7 @@ def test_choosing_the_optimal_plan_rides_it_and_shows_w_prime(browser, time_tria
                        if time_trial.sessions.sessions else None, timeout=30.0)
     page.get_by_text("Pacing (time trial)").first.wait_for(timeout=PLAN_TIMEOUT_MS)
     page.wait_for_function("document.body.innerText.includes(\"W' balance\")",
-                           timeout=PLAN_TIMEOUT_MS)
+                           timeout=PLAN_TIMEOUT_MS, polling=250)
     assert session.simulation.rider.power.power == pytest.approx(200.0)  # the Power slider
     choose(page, "Pacing", "Optimal plan")
     wait_for(lambda: session.simulation.pacing.pacing == "Optimal plan", timeout=30.0)
@@ -69,7 +69,7 @@ def test_choosing_the_optimal_plan_rides_it_and_shows_w_prime(browser, time_tria
                           else None, timeout=PLAN_TIMEOUT_MS / 1000)
     finish = format_duration(simulation.plan.resimulated_time_s)
     page.wait_for_function(f"document.body.innerText.includes({finish!r})",
-                           timeout=PLAN_TIMEOUT_MS)
+                           timeout=PLAN_TIMEOUT_MS, polling=250)
     text = page.evaluate("document.body.innerText")
     assert "Plan's predicted finish" in text and "Predicted finish (point mass)" in text
     assert "optimal plan" in text and "Traceback" not in text

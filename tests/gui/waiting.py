@@ -25,3 +25,11 @@ def wait_for(condition: Callable[[], Any], timeout: float = 10.0,
             return value
         time.sleep(interval)
     raise AssertionError(f"condition not met within {timeout} s")
+
+
+def wait_for_text(page, text: str, timeout_ms: float = 20_000) -> None:
+    """Wait until the page's text includes ``text``, checking every 250 ms: playwright's
+    default polls on animation frames, which SwiftShader on a loaded machine fires seconds
+    apart (a page showing the text failed a 20 s wait)."""
+    page.wait_for_function("text => document.body.innerText.includes(text)", arg=text,
+                           timeout=timeout_ms, polling=250)
