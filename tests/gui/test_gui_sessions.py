@@ -88,13 +88,11 @@ def test_ten_tabs_each_run_their_own_simulation_and_trail():
         bench.stop()
 
 
-@pytest.mark.xfail(reason="known regression (issue 13 notes): since the issue 14 panels landed, "
-                   "20 tabs opened and closed grow resident memory by 15-27 MB (about 1 MB a "
-                   "tab, outside Python's heap: tracemalloc sees 0.1 MB) against the 10 MB "
-                   "limit; before them +4 to +13 MB", strict=False)
 def test_a_closed_tab_frees_its_simulation_and_memory(bench):
     """Closing a tab stops its loop and drops its session; opening and closing 20 tabs after
-    a warm-up leaves resident memory within 10 MB (issue 13)."""
+    a warm-up leaves resident memory within 10 MB (issue 13). The server hands a closed
+    session's freed memory back to the system (``sessions.release_freed_memory``): without
+    that, glibc kept it and this grew 8-27 MB with nothing leaked."""
     first, _second = open_tabs(bench, 2)
     wait_for(lambda: len(bench.sessions) == 2 and all(bench.sessions.sessions.values()))
     session = bench.sessions.session(min(bench.sessions.sessions))
@@ -103,10 +101,11 @@ def test_a_closed_tab_frees_its_simulation_and_memory(bench):
     assert not session.loop.alive and session.closing
 
     def cycle() -> None:
+        freed = bench.sessions.freed
         tab = TabClient(bench.url)
         wait_for(lambda: len(bench.sessions) == 2 and all(bench.sessions.sessions.values()))
         tab.close()
-        wait_for(lambda: len(bench.sessions) == 1)
+        wait_for(lambda: len(bench.sessions) == 1 and bench.sessions.freed == freed + 1)
 
     for _ in range(5):
         cycle()

@@ -10,12 +10,21 @@ Riccati solves) is made on a worker thread meanwhile, so the event loop, and eve
 never waits on physics. One simulation is kept built in advance, so that the first tab's
 bicycle arrives without waiting for a plant build. A tab beyond the limit gets one line
 saying the server is full.
+
+A closed tab's session is collected (its panel callbacks hold it in reference cycles) and
+the C allocator is asked to hand the freed pages back (``release_freed_memory``): without
+that, glibc keeps most of a closed session's freed memory inside the process, and 20 tabs
+opened and closed grew resident memory by 8-27 MB although nothing leaked (``malloc_trim``
+brought it back to within 1 MB, one malloc arena instead of one per thread did not).
 """
 
 from __future__ import annotations
 
 import asyncio
 import concurrent.futures
+import ctypes
+import ctypes.util
+import gc
 import os
 import threading
 from typing import Callable
@@ -28,6 +37,29 @@ from .simulation import Simulation
 FULL_MESSAGE = ("### The server is full\n\nThis workbench already runs {limit} simulations, "
                 "its limit (`--max-sessions`). Close another tab, or try again in a while.")
 """What a tab beyond the limit shows (``{limit}`` is the limit)."""
+
+
+def _malloc_trim() -> Callable[[int], int] | None:
+    """glibc's ``malloc_trim`` (None where the C library has none: macOS, musl, Windows)."""
+    name = ctypes.util.find_library("c")
+    try:
+        return getattr(ctypes.CDLL(name), "malloc_trim") if name else None
+    except (OSError, AttributeError):
+        return None
+
+
+MALLOC_TRIM = _malloc_trim()
+
+
+def release_freed_memory() -> None:
+    """Collect the garbage in reference cycles (a closed session's), then return the C
+    allocator's free pages to the system (glibc ``malloc_trim(0)``; nothing more where there
+    is none). A full collection holds the interpreter lock: 0.4-0.6 s of a core on a loaded
+    2-core machine (trimming alone about 1 ms but it left +11.5 MB: the session was still
+    uncollected), once per closed tab, as Python's own occasional full collections do."""
+    gc.collect()
+    if MALLOC_TRIM is not None:
+        MALLOC_TRIM(0)
 
 
 def default_max_sessions() -> int:
@@ -108,6 +140,8 @@ class SessionManager:
         if session is not None:
             session.closing = True  # on the event loop: no draw after this one
             await asyncio.to_thread(session.stop)  # joins its threads: off the event loop
+            del session
+            await asyncio.to_thread(release_freed_memory)
             with self._lock:
                 self.freed += 1
 
