@@ -10,6 +10,11 @@ Run ``python benchmarks/first_paint.py [--repeats N]`` (headless Chromium at
 - server: the time the tab's session takes to build on viser's event loop (its panel, plots
   and scene queued; the simulation itself is the spare built in advance).
 
+Each repeat opens the workbench twice: as it serves a tab (the panel and the bicycle first,
+the plots panel ``sessions.PLOTS_DELAY`` s later) and with the whole page sent in one go
+(``plots_delay = None``, as before issue 13's first-paint change), so the two compare under
+the same load.
+
 The baseline, measured in the same run, is a bare viser server with one markdown line: the
 time until that line shows is the browser's own share (bundle parse, React, WebGL context
 under SwiftShader), which no server change can remove. Printed: medians in seconds and the
@@ -29,6 +34,7 @@ from playwright.sync_api import sync_playwright
 
 import workbench.plant.plant as plant_module
 from workbench.gui.app import Workbench, WorkbenchOptions
+from workbench.gui.sessions import PLOTS_DELAY
 
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
@@ -84,16 +90,19 @@ def main() -> None:
         return session
 
     bench.sessions.make_session = timed_session
-    base, work, server = [], [], []
+    base, work, whole, server = [], [], [], []
     try:
         with sync_playwright() as playwright:
             browser = playwright.chromium.launch(executable_path=CHROMIUM, args=ARGS)
             for _ in range(repeats):
                 base.append(open_timed(browser, f"http://127.0.0.1:{bare.get_port()}",
                                        "bare viser page", None))
-                work.append(open_timed(browser, bench.url, "Trail (m)", "ellipsoid"))
-                while bench.sessions.freed < len(work):  # the closed tab's session freed
-                    time.sleep(0.05)
+                for rows, delay in ((work, PLOTS_DELAY), (whole, None)):
+                    bench.sessions.plots_delay = delay
+                    rows.append(open_timed(browser, bench.url, "Trail (m)", "ellipsoid"))
+                    opened = len(work) + len(whole)
+                    while bench.sessions.freed < opened:  # the closed tab's session freed
+                        time.sleep(0.05)
                 server.append(built[-1])
             browser.close()
     finally:
@@ -106,12 +115,16 @@ def main() -> None:
     print(f"first paint, median of {repeats} fresh pages (s from navigation):")
     print(f"  bare viser page (baseline): DOM {median(base, 'dom'):.2f}, connected "
           f"{median(base, 'connected'):.2f}, text shown {median(base, 'panel'):.2f}")
-    print(f"  workbench:                  DOM {median(work, 'dom'):.2f}, connected "
-          f"{median(work, 'connected'):.2f}, panel {median(work, 'panel'):.2f}, "
-          f"bicycle in the scene {median(work, 'scene'):.2f}")
+    for label, rows in (("workbench, panel first:    ", work),
+                        ("workbench, page in one go:", whole)):
+        print(f"  {label} DOM {median(rows, 'dom'):.2f}, connected "
+              f"{median(rows, 'connected'):.2f}, panel {median(rows, 'panel'):.2f}, "
+              f"bicycle in the scene {median(rows, 'scene'):.2f}")
     print(f"  server: the tab's session built on the event loop (panel, plots, scene queued) "
           f"{statistics.median(server):.2f}")
     floor = median(base, "panel")
+    print(f"  panel first / in one go: panel {median(work, 'panel') / median(whole, 'panel'):.2f}"
+          f", scene {median(work, 'scene') / median(whole, 'scene'):.2f}")
     print(f"  panel / baseline {median(work, 'panel') / floor:.2f}, scene / baseline "
           f"{median(work, 'scene') / floor:.2f}; the browser's own share (the baseline) "
           f"{floor:.2f} s; target {TARGET_S:.0f} s for the scene: "

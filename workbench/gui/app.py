@@ -127,14 +127,16 @@ class Workbench:
 
     def _session(self, target: viser.ViserServer | viser.ClientHandle,
                  simulation: Simulation) -> Session:
+        """A session drawn into ``target``: a tab's with its plots deferred (the manager
+        builds them once the panel and the bicycle are sent), presenter mode's whole."""
         options = self.options
-        session = Session(target, simulation, write=self.write,
-                          publish_rate=options.publish_rate, speed_factor=options.speed_factor,
-                          paused=options.paused, load_note=self._load_note)
         tab = target if isinstance(target, viser.ClientHandle) else None
-        session.views.sharing.open(self.url, "" if tab is None else
-                                   handshake_query(self.server, tab.client_id))
-        return session
+        query = "" if tab is None else handshake_query(self.server, tab.client_id)
+        return Session(target, simulation, write=self.write,
+                       publish_rate=options.publish_rate, speed_factor=options.speed_factor,
+                       paused=options.paused, load_note=self._load_note,
+                       defer_plots=tab is not None,
+                       on_built=lambda session: session.views.sharing.open(self.url, query))
 
     def _load_note(self) -> str:
         return "presenter mode" if self.sessions is None else self.sessions.load_note()

@@ -68,8 +68,13 @@ class Session:
 
     def __init__(self, target: viser.ViserServer | viser.ClientHandle, simulation: Simulation,
                  *, write: LoopWriter, publish_rate: float = 30.0, speed_factor: float = 1.0,
-                 paused: bool = False, load_note: Callable[[], str] = lambda: "") -> None:
+                 paused: bool = False, load_note: Callable[[], str] = lambda: "",
+                 defer_plots: bool = False,
+                 on_built: Callable[["Session"], None] = lambda session: None) -> None:
         self.target = target
+        self.on_built = on_built
+        self._options = (publish_rate, speed_factor, paused)
+        self.built = False
         self.write = write
         self.load_note = load_note
         self._lock = threading.Lock()
@@ -95,6 +100,18 @@ class Session:
         self.pacing = PacingControls(gui, self.events, simulation)
         gui.main_panel.dock_right()
         self.scene = Scene(target)
+        self._draw_model(simulation.model)
+        if not defer_plots:
+            self.build_plots()
+
+    def build_plots(self) -> None:
+        """The rest of the page, after the panel and the bicycle (which ``__init__`` sends
+        first, so that a tab can draw them before the plots, the hidden tabs and the course
+        arrive): the plots panel and its tabs, the views, the course, the eigen workers and
+        the loop; then ``on_built(self)``. ``__init__`` calls it unless ``defer_plots``; then
+        the caller does, once, before ``start()``."""
+        gui, simulation, write = self.target.gui, self.simulation, self.write
+        publish_rate, speed_factor, paused = self._options
         self.plots_panel = gui.add_panel()
         with self.plots_panel.add_tab("Plots"):
             self.roll_steer = TimeSeriesPlot(gui, "Roll and steer (deg)", ("roll", "steer"),
@@ -132,18 +149,22 @@ class Session:
                                    on_error=self._show_error, publish_rate=publish_rate,
                                    speed_factor=speed_factor, paused=paused)
         self.views = Views(self, on_error=self._show_error)
-        self._draw_model(simulation.model)
         self._model_changed(simulation.model)
+        self.built = True
+        self.on_built(self)
 
     # -- life cycle -----------------------------------------------------------------------
     def start(self) -> "Session":
-        """Start the simulation loop."""
+        """Start the simulation loop (the plots built: see ``build_plots``)."""
         self.loop.start()
         return self
 
     def stop(self) -> None:
-        """Stop the loop and the eigen worker (the tab's handles go with its connection)."""
+        """Stop the loop and the eigen workers (the tab's handles go with its connection);
+        nothing runs yet before ``build_plots``."""
         self.closing = True
+        if not self.built:
+            return
         self.modes.stop()
         self.loop.stop()
         self.eigen_worker.stop()

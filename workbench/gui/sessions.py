@@ -11,6 +11,11 @@ never waits on physics. One simulation is kept built in advance, so that the fir
 bicycle arrives without waiting for a plant build. A tab beyond the limit gets one line
 saying the server is full.
 
+First paint: a tab's panel and bicycle are sent first and the rest of its page (the plots
+panel with its hidden tabs, the course, the views) ``PLOTS_DELAY`` seconds later, so that
+the browser draws the controls without laying out seven plots first
+(``benchmarks/first_paint.py`` measures both ways).
+
 A closed tab's session is collected (its panel callbacks hold it in reference cycles) and
 the C allocator is asked to hand the freed pages back (``release_freed_memory``): without
 that, glibc keeps most of a closed session's freed memory inside the process, and 20 tabs
@@ -37,6 +42,10 @@ from .simulation import Simulation
 FULL_MESSAGE = ("### The server is full\n\nThis workbench already runs {limit} simulations, "
                 "its limit (`--max-sessions`). Close another tab, or try again in a while.")
 """What a tab beyond the limit shows (``{limit}`` is the limit)."""
+
+
+PLOTS_DELAY = 0.5
+"""Seconds between sending a tab's panel and bicycle and building the rest of its page."""
 
 
 def _malloc_trim() -> Callable[[int], int] | None:
@@ -71,7 +80,8 @@ def default_max_sessions() -> int:
 class SessionManager:
     """Sessions by viser client id (see the module docstring). ``make_simulation()`` builds a
     fresh ``Simulation``; ``make_session(target, simulation)`` wraps it in a ``Session`` (not
-    started)."""
+    started; its plots built here if it deferred them). ``plots_delay``: seconds between a
+    tab's panel and the rest of its page (None: no wait, the page in one go)."""
 
     def __init__(self, server: viser.ViserServer, make_simulation: Callable[[], Simulation],
                  make_session: Callable[[viser.ClientHandle, Simulation], Session], *,
@@ -83,6 +93,7 @@ class SessionManager:
         self.sessions: dict[int, Session] = {}
         self.refused: set[int] = set()
         self.freed = 0
+        self.plots_delay: float | None = PLOTS_DELAY
         self._lock = threading.Lock()
         self._builder = concurrent.futures.ThreadPoolExecutor(1, "session-builder")
         self._spare: concurrent.futures.Future[Simulation] = self._builder.submit(
@@ -124,6 +135,11 @@ class SessionManager:
             client.gui.add_markdown(f"### The simulation could not start\n\n{error}")
             return
         session = self.make_session(client, simulation)
+        if not session.built:
+            if self.plots_delay is not None:
+                await asyncio.sleep(self.plots_delay)  # the panel and bicycle go out first
+            if client.client_id in self.sessions:
+                session.build_plots()
         with self._lock:
             gone = client.client_id not in self.sessions  # closed while it was being built
             if not gone:
