@@ -18,7 +18,7 @@ from waiting import wait_for as wait_until
 from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.events import Push, SetPaused, SetValue
 from workbench.gui.plots import MAX_SAMPLES
-from workbench.gui.sessions import FULL_MESSAGE
+from workbench.gui.sessions import FULL_MESSAGE, PLOTS_DELAY
 
 
 def wait_for(condition, timeout: float = 20.0, interval: float = 0.05):
@@ -117,6 +117,23 @@ def test_a_closed_tab_frees_its_simulation_and_memory(bench):
     growth = resident_mb() - baseline
     print(f"resident memory after 20 more tabs opened and closed: {growth:+.1f} MB")
     assert growth < 10.0
+
+
+def test_a_tab_gets_its_panel_and_bicycle_before_its_plots(bench):
+    """First paint (issue 13 part 6): the panel ("Trail (m)") and the bicycle's bodies (the
+    "ellipsoid" nodes) reach a tab in an earlier websocket message than its plots panel
+    ("Roll and steer (deg)"), which the server builds ``PLOTS_DELAY`` s later, so a browser
+    can draw the controls before it lays out seven plots."""
+    (tab,) = open_tabs(bench, 1)
+    sessions_of(bench)
+    wait_for(lambda: tab.saw("Roll and steer (deg)"))
+
+    def first(text: str) -> int:
+        return next(k for k, message in enumerate(list(tab.texts)) if text.encode() in message)
+
+    assert PLOTS_DELAY > 0
+    assert first("Trail (m)") < first("Roll and steer (deg)")
+    assert first("ellipsoid") < first("Roll and steer (deg)")
 
 
 def test_a_tab_beyond_the_limit_is_told_the_server_is_full():
