@@ -7,8 +7,9 @@ Run ``python benchmarks/first_paint.py [--repeats N]`` (headless Chromium at
 - browser: navigation to the DOM loaded (the client bundle), to "Connecting..." gone (the
   websocket up), to the panel's first control ("Trail (m)") on the page, and to the bicycle's
   first body in the scene (``window.__viserMutable.nodeRefFromName``);
-- server: the time the tab's session takes to build on viser's event loop (its panel, plots
-  and scene queued; the simulation itself is the spare built in advance).
+- server: the time the tab's session takes to build on viser's event loop, in its two parts
+  (the panel and the bicycle queued; then the plots panel, its tabs, the course and the
+  views; the simulation itself is the spare built in advance).
 
 Each repeat opens the workbench twice: as it serves a tab (the panel and the bicycle first,
 the plots panel ``sessions.PLOTS_DELAY`` s later) and with the whole page sent in one go
@@ -81,16 +82,25 @@ def main() -> None:
     bare.gui.add_markdown("bare viser page")
     bench = Workbench(WorkbenchOptions(port=free_port(), max_sessions=2)).start()
     built: list[float] = []
+    rest: list[float] = []
     make_session = bench.sessions.make_session
 
     def timed_session(client, simulation):
         start = time.perf_counter()
         session = make_session(client, simulation)
         built.append(time.perf_counter() - start)
+        build_plots = session.build_plots
+
+        def timed_plots() -> None:
+            begin = time.perf_counter()
+            build_plots()
+            rest.append(time.perf_counter() - begin)
+
+        session.build_plots = timed_plots
         return session
 
     bench.sessions.make_session = timed_session
-    base, work, whole, server = [], [], [], []
+    base, work, whole = [], [], []
     try:
         with sync_playwright() as playwright:
             browser = playwright.chromium.launch(executable_path=CHROMIUM, args=ARGS)
@@ -103,7 +113,6 @@ def main() -> None:
                     opened = len(work) + len(whole)
                     while bench.sessions.freed < opened:  # the closed tab's session freed
                         time.sleep(0.05)
-                server.append(built[-1])
             browser.close()
     finally:
         bench.stop()
@@ -120,8 +129,9 @@ def main() -> None:
         print(f"  {label} DOM {median(rows, 'dom'):.2f}, connected "
               f"{median(rows, 'connected'):.2f}, panel {median(rows, 'panel'):.2f}, "
               f"bicycle in the scene {median(rows, 'scene'):.2f}")
-    print(f"  server: the tab's session built on the event loop (panel, plots, scene queued) "
-          f"{statistics.median(server):.2f}")
+    print(f"  server, on the event loop: the panel and bicycle queued in "
+          f"{statistics.median(built):.2f}, the plots panel, tabs, course and views in "
+          f"{statistics.median(rest):.2f}")
     floor = median(base, "panel")
     print(f"  panel first / in one go: panel {median(work, 'panel') / median(whole, 'panel'):.2f}"
           f", scene {median(work, 'scene') / median(whole, 'scene'):.2f}")
