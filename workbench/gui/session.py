@@ -70,7 +70,7 @@ class Session:
                  *, write: LoopWriter, publish_rate: float = 30.0, speed_factor: float = 1.0,
                  paused: bool = False, load_note: Callable[[], str] = lambda: "",
                  defer_plots: bool = False,
-                 on_built: Callable[["Session"], None] = lambda session: None) -> None:
+                 on_built: Callable[[Session], None] = lambda session: None) -> None:
         self.target = target
         self.on_built = on_built
         self._options = (publish_rate, speed_factor, paused)
