@@ -60,12 +60,28 @@ def _malloc_trim() -> Callable[[int], int] | None:
 MALLOC_TRIM = _malloc_trim()
 
 
+_startup_frozen = threading.Event()
+
+
+def freeze_startup_objects() -> None:
+    """Once per process, after the first simulation is built (the imports, numba's kernel,
+    the model and the server all alive): collect, then move every object into the
+    collector's permanent generation (``gc.freeze``), so that a full collection (ours at a
+    tab's close, or Python's own) scans only what came later: 0.88 s before, under 1 ms after,
+    on this loaded machine. Objects alive now that later die only in reference cycles are
+    never collected; once per process that is at most one workbench's."""
+    if not _startup_frozen.is_set():
+        _startup_frozen.set()
+        gc.collect()
+        gc.freeze()
+
+
 def release_freed_memory() -> None:
     """Collect the garbage in reference cycles (a closed session's), then return the C
     allocator's free pages to the system (glibc ``malloc_trim(0)``; nothing more where there
-    is none). A full collection holds the interpreter lock: 0.4-0.6 s of a core on a loaded
-    2-core machine (trimming alone about 1 ms but it left +11.5 MB: the session was still
-    uncollected), once per closed tab, as Python's own occasional full collections do."""
+    is none). A full collection holds the interpreter lock: 0.4-0.9 s on a loaded 2-core
+    machine unless ``freeze_startup_objects`` ran (trimming alone about 1 ms, but it left
+    +11.5 MB: the session was still uncollected)."""
     gc.collect()
     if MALLOC_TRIM is not None:
         MALLOC_TRIM(0)
@@ -97,7 +113,7 @@ class SessionManager:
         self._lock = threading.Lock()
         self._builder = concurrent.futures.ThreadPoolExecutor(1, "session-builder")
         self._spare: concurrent.futures.Future[Simulation] = self._builder.submit(
-            make_simulation)
+            self._first_simulation)
         server.on_client_connect(self._connect)
         server.on_client_disconnect(self._disconnect)
 
@@ -109,6 +125,11 @@ class SessionManager:
         """The session of a connected tab, None if it has none (yet, or it was refused)."""
         with self._lock:
             return self.sessions.get(client_id)
+
+    def _first_simulation(self) -> Simulation:
+        simulation = self.make_simulation()
+        freeze_startup_objects()
+        return simulation
 
     def _take_simulation(self) -> concurrent.futures.Future[Simulation]:
         """The simulation built in advance, and a new one ordered for the next tab."""
