@@ -18,7 +18,7 @@ from waiting import wait_for as wait_until
 from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.events import Push, SetPaused, SetValue
 from workbench.gui.plots import MAX_SAMPLES
-from workbench.gui.sessions import FULL_MESSAGE
+from workbench.gui.sessions import FULL_MESSAGE, PLOTS_DELAY
 
 
 def wait_for(condition, timeout: float = 20.0, interval: float = 0.05):
@@ -88,13 +88,11 @@ def test_ten_tabs_each_run_their_own_simulation_and_trail():
         bench.stop()
 
 
-@pytest.mark.xfail(reason="known regression (issue 13 notes): since the issue 14 panels landed, "
-                   "20 tabs opened and closed grow resident memory by 15-27 MB (about 1 MB a "
-                   "tab, outside Python's heap: tracemalloc sees 0.1 MB) against the 10 MB "
-                   "limit; before them +4 to +13 MB", strict=False)
 def test_a_closed_tab_frees_its_simulation_and_memory(bench):
     """Closing a tab stops its loop and drops its session; opening and closing 20 tabs after
-    a warm-up leaves resident memory within 10 MB (issue 13)."""
+    a warm-up leaves resident memory within 10 MB (issue 13). The server hands a closed
+    session's freed memory back to the system (``sessions.release_freed_memory``): without
+    that, glibc kept it and this grew 8-27 MB with nothing leaked."""
     first, _second = open_tabs(bench, 2)
     wait_for(lambda: len(bench.sessions) == 2 and all(bench.sessions.sessions.values()))
     session = bench.sessions.session(min(bench.sessions.sessions))
@@ -103,10 +101,11 @@ def test_a_closed_tab_frees_its_simulation_and_memory(bench):
     assert not session.loop.alive and session.closing
 
     def cycle() -> None:
+        freed = bench.sessions.freed
         tab = TabClient(bench.url)
         wait_for(lambda: len(bench.sessions) == 2 and all(bench.sessions.sessions.values()))
         tab.close()
-        wait_for(lambda: len(bench.sessions) == 1)
+        wait_for(lambda: len(bench.sessions) == 1 and bench.sessions.freed == freed + 1)
 
     for _ in range(5):
         cycle()
@@ -118,6 +117,23 @@ def test_a_closed_tab_frees_its_simulation_and_memory(bench):
     growth = resident_mb() - baseline
     print(f"resident memory after 20 more tabs opened and closed: {growth:+.1f} MB")
     assert growth < 10.0
+
+
+def test_a_tab_gets_its_panel_and_bicycle_before_its_plots(bench):
+    """First paint (issue 13 part 6): the panel ("Trail (m)") and the bicycle's bodies (the
+    "ellipsoid" nodes) reach a tab in an earlier websocket message than its plots panel
+    ("Roll and steer (deg)"), which the server builds ``PLOTS_DELAY`` s later, so a browser
+    can draw the controls before it lays out seven plots."""
+    (tab,) = open_tabs(bench, 1)
+    sessions_of(bench)
+    wait_for(lambda: tab.saw("Roll and steer (deg)"))
+
+    def first(text: str) -> int:
+        return next(k for k, message in enumerate(list(tab.texts)) if text.encode() in message)
+
+    assert PLOTS_DELAY > 0
+    assert first("Trail (m)") < first("Roll and steer (deg)")
+    assert first("ellipsoid") < first("Roll and steer (deg)")
 
 
 def test_a_tab_beyond_the_limit_is_told_the_server_is_full():

@@ -10,12 +10,26 @@ Riccati solves) is made on a worker thread meanwhile, so the event loop, and eve
 never waits on physics. One simulation is kept built in advance, so that the first tab's
 bicycle arrives without waiting for a plant build. A tab beyond the limit gets one line
 saying the server is full.
+
+First paint: a tab's panel and bicycle are sent first and the rest of its page (the plots
+panel with its hidden tabs, the course, the views) ``PLOTS_DELAY`` seconds later, so that
+the browser draws the controls without laying out seven plots first
+(``benchmarks/first_paint.py`` measures both ways).
+
+A closed tab's session is collected (its panel callbacks hold it in reference cycles) and
+the C allocator is asked to hand the freed pages back (``release_freed_memory``): without
+that, glibc keeps most of a closed session's freed memory inside the process, and 20 tabs
+opened and closed grew resident memory by 8-27 MB although nothing leaked (``malloc_trim``
+brought it back to within 1 MB, one malloc arena instead of one per thread did not).
 """
 
 from __future__ import annotations
 
 import asyncio
 import concurrent.futures
+import ctypes
+import ctypes.util
+import gc
 import os
 import threading
 from typing import Callable
@@ -30,6 +44,49 @@ FULL_MESSAGE = ("### The server is full\n\nThis workbench already runs {limit} s
 """What a tab beyond the limit shows (``{limit}`` is the limit)."""
 
 
+PLOTS_DELAY = 0.5
+"""Seconds between sending a tab's panel and bicycle and building the rest of its page."""
+
+
+def _malloc_trim() -> Callable[[int], int] | None:
+    """glibc's ``malloc_trim`` (None where the C library has none: macOS, musl, Windows)."""
+    name = ctypes.util.find_library("c")
+    try:
+        return ctypes.CDLL(name).malloc_trim if name else None
+    except (OSError, AttributeError):
+        return None
+
+
+MALLOC_TRIM = _malloc_trim()
+
+
+_startup_frozen = threading.Event()
+
+
+def freeze_startup_objects() -> None:
+    """Once per process, after the first simulation is built (the imports, numba's kernel,
+    the model and the server all alive): collect, then move every object into the
+    collector's permanent generation (``gc.freeze``), so that a full collection (ours at a
+    tab's close, or Python's own) scans only what came later: 0.88 s before, under 1 ms after,
+    on this loaded machine. Objects alive now that later die only in reference cycles are
+    never collected; once per process that is at most one workbench's."""
+    if not _startup_frozen.is_set():
+        _startup_frozen.set()
+        gc.collect()
+        gc.freeze()
+
+
+def release_freed_memory() -> None:
+    """Collect the garbage in reference cycles (a closed session's), then return the C
+    allocator's free pages to the system (glibc ``malloc_trim(0)``; nothing more where there
+    is none). A full collection holds the interpreter lock: 0.4-0.9 s on a loaded 2-core
+    machine unless ``freeze_startup_objects`` ran (trimming alone about 1 ms, but it left
+    +11.5 MB: the session was still uncollected)."""
+    gc.collect()
+    if MALLOC_TRIM is not None:
+        MALLOC_TRIM(0)
+
+
 def default_max_sessions() -> int:
     """Concurrent simulations by default: two per core (a tyre scenario needs about half a
     core at real time once the plant is fast), at least two."""
@@ -39,7 +96,8 @@ def default_max_sessions() -> int:
 class SessionManager:
     """Sessions by viser client id (see the module docstring). ``make_simulation()`` builds a
     fresh ``Simulation``; ``make_session(target, simulation)`` wraps it in a ``Session`` (not
-    started)."""
+    started; its plots built here if it deferred them). ``plots_delay``: seconds between a
+    tab's panel and the rest of its page (None: no wait, the page in one go)."""
 
     def __init__(self, server: viser.ViserServer, make_simulation: Callable[[], Simulation],
                  make_session: Callable[[viser.ClientHandle, Simulation], Session], *,
@@ -51,10 +109,11 @@ class SessionManager:
         self.sessions: dict[int, Session] = {}
         self.refused: set[int] = set()
         self.freed = 0
+        self.plots_delay: float | None = PLOTS_DELAY
         self._lock = threading.Lock()
         self._builder = concurrent.futures.ThreadPoolExecutor(1, "session-builder")
         self._spare: concurrent.futures.Future[Simulation] = self._builder.submit(
-            make_simulation)
+            self._first_simulation)
         server.on_client_connect(self._connect)
         server.on_client_disconnect(self._disconnect)
 
@@ -66,6 +125,11 @@ class SessionManager:
         """The session of a connected tab, None if it has none (yet, or it was refused)."""
         with self._lock:
             return self.sessions.get(client_id)
+
+    def _first_simulation(self) -> Simulation:
+        simulation = self.make_simulation()
+        freeze_startup_objects()
+        return simulation
 
     def _take_simulation(self) -> concurrent.futures.Future[Simulation]:
         """The simulation built in advance, and a new one ordered for the next tab."""
@@ -92,6 +156,11 @@ class SessionManager:
             client.gui.add_markdown(f"### The simulation could not start\n\n{error}")
             return
         session = self.make_session(client, simulation)
+        if not session.built:
+            if self.plots_delay is not None:
+                await asyncio.sleep(self.plots_delay)  # the panel and bicycle go out first
+            if client.client_id in self.sessions:
+                session.build_plots()
         with self._lock:
             gone = client.client_id not in self.sessions  # closed while it was being built
             if not gone:
@@ -108,6 +177,8 @@ class SessionManager:
         if session is not None:
             session.closing = True  # on the event loop: no draw after this one
             await asyncio.to_thread(session.stop)  # joins its threads: off the event loop
+            del session
+            await asyncio.to_thread(release_freed_memory)
             with self._lock:
                 self.freed += 1
 
