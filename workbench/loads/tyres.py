@@ -9,7 +9,8 @@ the wheel body with ``apply_body_force``:
 - the resultant F_x forward + F_y lateral + F_z normal at the contact point shifted by the
   rolling-resistance offset (Crr r ahead) and the camber offset (crown sin(gamma) to the lean
   side), which gives the rolling-resistance and overturning moments;
-- the aligning moment M_z about the normal as a couple of two opposite forces.
+- the aligning moment M_z about the normal as a torque M_z n on the wheel (one
+  ``apply_body_wrench`` with the force).
 
 Kinematic inputs (paper §6.2, eq. 4): the lateral slip velocity V_y is the material contact
 velocity along ``lateral`` (zero is the rolling constraint), the longitudinal slip velocity its
@@ -34,11 +35,6 @@ from ..components.tyre import (
     tyre_forces,
     tyres_from_model_sections,
 )
-
-COUPLE_ARM = 0.1
-"""Lever arm (m) of the force pair that applies the aligning moment (any length gives the
-same moment; 0.1 m keeps the forces of the order of the moment)."""
-
 
 def _dot(a: Sequence[float], b: Sequence[float]) -> float:
     """a . b of two 3-vectors as Python floats (numpy costs microseconds a call on 3
@@ -166,10 +162,9 @@ class TyreContactLoad:
         Per wheel, with f, l, n the contact's forward, lateral and normal directions, p its
         point, F the ``tyre_forces`` result and omega the wheel's angular velocity:
         force F_x f + F_y l + F_z n at p + e (e = a_f f + a_l l, the rolling-resistance and
-        camber offsets), the aligning moment as the couple c = (M_z / arm) l at
-        p + e + arm f and -c at p + e; powers: rolling F . (omega x e), slip F . v - F_z v_n
-        plus the couple's c . (omega x arm f), vertical F_z v_n (v the material contact
-        velocity, v_n = v . n). The 3-vectors are Python floats: for two wheels that is a
+        camber offsets), the aligning moment as the torque M_z n (one wrench a wheel);
+        powers: rolling F . (omega x e), slip F . v - F_z v_n plus the aligning moment's
+        M_z n . omega, vertical F_z v_n (v the material contact velocity, v_n = v . n). The 3-vectors are Python floats: for two wheels that is a
         fraction of the cost of numpy's per-call overhead on 3-element arrays.
         """
         total_power = 0.0
@@ -209,20 +204,15 @@ class TyreContactLoad:
             offset = (a_f * f0 + a_l * l0, a_f * f1 + a_l * l1, a_f * f2 + a_l * l2)
             c0, c1, c2 = contact.point.tolist()
             point = [c0 + offset[0], c1 + offset[1], c2 + offset[2]]
-            # Aligning moment M_z n as a couple: +c at point + arm forward, -c at point, with
-            # arm forward x c = M_z n for c = (M_z / arm) lateral.
-            scale = forces.aligning_moment / COUPLE_ARM
-            couple = [scale * l0, scale * l1, scale * l2]
-            arm = [COUPLE_ARM * f0, COUPLE_ARM * f1, COUPLE_ARM * f2]
-            plant.apply_body_force(contact.body, [force[0] - couple[0], force[1] - couple[1],
-                                                  force[2] - couple[2]], point)
-            plant.apply_body_force(contact.body, couple,
-                                   [point[0] + arm[0], point[1] + arm[1], point[2] + arm[2]])
+            # Aligning moment M_z n as a torque (the couple of two forces +-c, arm f apart,
+            # c = (M_z / arm) l, that the load applied before: arm f x c = M_z n).
+            mz = forces.aligning_moment
+            plant.apply_body_wrench(contact.body, force, point, (mz * n0, mz * n1, mz * n2))
             omega = contact.angular_velocity.tolist()
             rolling = _dot(force, _cross(omega, offset))
             slip = (force[0] * vx + force[1] * vy + force[2] * vz) - fz * normal_velocity
             vertical = fz * normal_velocity
-            couple_power = _dot(couple, _cross(omega, arm))
+            couple_power = mz * (omega[0] * n0 + omega[1] * n1 + omega[2] * n2)
             rolling_power += rolling
             slip_power += slip + couple_power
             vertical_power += vertical

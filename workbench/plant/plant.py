@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Any, Mapping, Protocol, Sequence
+from typing import Any, Mapping, Protocol
 
 import dartpy as dart
 import numpy as np
@@ -35,10 +35,11 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from ..model.files import Model, load_model
-from .body_forces import add_body_force, three_floats
+from .body_forces import PendingWrenches
 from .body_reads import BodyReads
 from .constraints import BAUMGARTE_RATE, WHEELS, Constraint, RollingContacts, Transmission
 from .dynamics import PlantDynamics
+from .forces import PlantForces
 from .flex import gear_ratio_of
 from .initial_state import FLEX_DOFS, consistent_velocities, flex_values, place
 from .options import CONTACTS, STEPPERS, PlantOptions
@@ -95,7 +96,7 @@ def load_phase(load: Load) -> str:
     return phase
 
 
-class BicyclePlant(PlantReadouts):
+class BicyclePlant(PlantForces, PlantReadouts):
     """A bicycle (and rider) in DART, rolling without slip or on tyre loads.
 
     Build with ``build_plant``. Angles in world axes: roll positive leans right, steer positive
@@ -167,6 +168,8 @@ class BicyclePlant(PlantReadouts):
             self.dynamics, self.dt)
         """The stepper object (``steppers.py``) named by ``stepper``."""
         self._tau = self.dynamics.tau
+        self._wrenches = PendingWrenches(self._tau)
+        """Body forces and wrenches of the coming step, summed per node (``forces``)."""
         self._joint_power = 0.0  # of this step's joint torques, at the step's start
         self._crank_angle = 0.0
         self._pose_cache: dict[Any, Any] = {}
@@ -277,6 +280,7 @@ class BicyclePlant(PlantReadouts):
         self.time = time
         self.status = "running"
         self.status_reason = ""
+        self._wrenches.clear()
         self._tau[:] = 0.0
         self._joint_power = 0.0
         self._crank_angle = 0.0
@@ -315,83 +319,6 @@ class BicyclePlant(PlantReadouts):
         """Remove a load added with ``add_load`` (no error if it is not there)."""
         if load in self.loads:
             self.loads.remove(load)
-
-    def apply_body_force(self, body_name: str, force_world: ArrayLike,
-                         point_world: ArrayLike) -> None:
-        """Apply a force (N, world axes) at a world point of a body, for the coming step.
-
-        Its generalised force is J^T f, with J the linear Jacobian of the body point (held
-        over the step): J = J_v - [r]x J_w from the body node's world Jacobian (J_w, J_v at
-        its origin o, read once a step however many forces act on the node) and r = p - o,
-        so that J^T f = J_w^T (r x f) + J_v^T f."""
-        fx, fy, fz = three_floats(force_world)
-        px, py, pz = three_floats(point_world)
-        if not math.isfinite(fx * fx + fy * fy + fz * fz + px * px + py * py + pz * pz):
-            raise ModelError("force and point must be finite", field="force",
-                             value=[fx, fy, fz])
-        self._node_of(body_name)  # ModelError naming an unknown body
-        node_name = self.built.body_node[body_name]
-        ox, oy, oz = self._origin(node_name)
-        jacobian, dofs = self._world_jacobian(node_name)
-        add_body_force(self._tau, jacobian, dofs, px - ox, py - oy, pz - oz, fx, fy, fz)
-
-    def apply_joint_torque(self, joint: str, torque: float) -> None:
-        """Apply a torque (N m) at a joint ("steer", "rear_hub", "front_hub", "crank", or a
-        flex dof, see ``joints``) for the coming step, acting on the child body with the
-        reaction on the parent. Without a crank body a crank torque reaches the rear hub
-        through an ideal massless transmission: tau_hub = tau_crank / gear_ratio (equal power,
-        tau_crank w_crank = tau_hub w_hub)."""
-        if not math.isfinite(torque):
-            raise ModelError("torque must be finite", field=joint, value=torque)
-        if joint == "crank" and not self.built.has_crank:
-            self._tau[self.dof["rear_hub"]] += torque / self.gear_ratio
-            self._joint_power += torque / self.gear_ratio * self.rear_wheel_rate
-            return
-        if joint not in self.dof:
-            raise ModelError(f"unknown joint (expected one of {', '.join(self.joints)})",
-                             field="joint", value=joint)
-        self._tau[self.dof[joint]] += torque
-        self._joint_power += torque * float(self.skeleton.getVelocity(self.dof[joint]))
-
-    def apply_generalized_force(self, dofs: int | Sequence[int], force: float | ArrayLike
-                                ) -> None:
-        """Add generalised forces (N m or N) at skeleton dof indices (``dof`` maps joint
-        names to them; 0-2 are the free joint's world-axes torque on the rear frame, 3-5 the
-        world-axes force at the rear hub) for the coming step. Not counted in
-        ``joint_power``."""
-        values = np.asarray(force, dtype=float)
-        if not np.all(np.isfinite(values)):
-            raise ModelError("generalised force must be finite", field="force",
-                             value=values.tolist())
-        index = np.asarray(dofs, dtype=int)
-        if np.any(index < 0) or np.any(index >= self.n):
-            raise ModelError(f"dof index out of range 0..{self.n - 1}", field="dofs",
-                             value=index.tolist())
-        self._tau[index] += values
-
-    def generalized_forces(self) -> NDArray[np.float64]:
-        """A copy of the generalised forces the loads have applied so far this step."""
-        return self._tau.copy()
-
-    def clear_forces(self) -> None:
-        """Drop the forces applied so far this step (as the end of a step does)."""
-        self._tau[:] = 0.0
-        self._joint_power = 0.0
-
-    def joint_power(self) -> float:
-        """The power (W) of the joint torques (``apply_joint_torque``: drive, brakes, steer,
-        rider joints) applied so far this step, sum tau_i q'_i at the step's start."""
-        return self._joint_power
-
-    def wheel_spin_torque(self, wheel: str) -> float:
-        """The generalised force (N m) the loads have put so far this step on ``wheel``'s hub
-        ("rear" or "front"), positive driving it forward: the hub torque, on the rear wheel a
-        torque on a crank body through the transmission (tau_crank / gear_ratio), and the
-        moment about the axle of any force applied to the wheel."""
-        torque = float(self._tau[self.dof[f"{wheel}_hub"]])
-        if wheel == "rear" and self.built.has_crank:
-            torque += float(self._tau[self.dof["crank"]]) / self.gear_ratio
-        return torque
 
     # ------------------------------------------------------------------ stepping
     def _diverge(self, reason: str) -> None:
@@ -446,6 +373,7 @@ class BicyclePlant(PlantReadouts):
                 for load in self.loads:
                     load.apply(self)
                 crank_rate = 0.0 if crank_body else self.crank_rate
+                self._wrenches.flush()
                 try:
                     failure = integrator.step(self.time)
                     if failure is not None:

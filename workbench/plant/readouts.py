@@ -20,6 +20,7 @@ from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
 from .state import COORDINATES, PlantState
 
 if TYPE_CHECKING:
+    from .body_forces import PendingWrenches
     from .constraints import RollingContacts
     from .dynamics import PlantDynamics
     from .road_surface import RoadSurface
@@ -54,6 +55,7 @@ class PlantReadouts:
     _world: Any
     _contacts_cache: tuple[int, list[WheelContact]]
     _crank_angle: float
+    _wrenches: "PendingWrenches"
 
     def _node_of(self, body_name: str) -> dart.dynamics.BodyNode:
         node_name = self.built.body_node.get(body_name)
@@ -138,6 +140,7 @@ class PlantReadouts:
         acceleration, 3-5 the rear hub's world acceleration, then the joints) at the present
         state with the forces applied so far this step: the constrained solve of
         ``dynamics.PlantDynamics.accelerations`` (route 1, exact)."""
+        self._wrenches.flush()
         return self.dynamics.accelerations()
 
     def accelerations(self) -> dict[str, float]:
