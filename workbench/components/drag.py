@@ -197,12 +197,7 @@ class AerodynamicLoad:
         if self._previous is not None:
             self.distance += math.hypot(x - self._previous[0], y - self._previous[1])
         self._previous = point
-        node = plant.rear_frame_node
-        omega = node.getAngularVelocity().tolist()
-        origin = node.getWorldTransform().translation().tolist()
-        arm = [p - o for p, o in zip(point, origin)]
-        velocity = [v + w for v, w in zip(node.getLinearVelocity().tolist(),
-                                          _cross(omega, arm))]
+        velocity = list(plant.point_velocity(self.body, point))
         wind = self._wind_now(plant.time)
         # drag_force and drag_power in Python floats (numpy costs microseconds a call on
         # 3-vectors): F = -1/2 rho CdA |V_a| V_a, P = F . v.
@@ -220,7 +215,3 @@ def _dot(a: list[float], b: list[float]) -> float:
     """a . b of two 3-vectors as Python floats."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
-
-def _cross(a: list[float], b: list[float]) -> list[float]:
-    """a x b of two 3-vectors as Python floats."""
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]

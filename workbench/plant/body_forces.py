@@ -40,6 +40,25 @@ def add_body_wrenches(tau: NDArray[np.float64], jacobians: tuple[NDArray[np.floa
                               + fy * jacobian[4, c] + fz * jacobian[5, c])
 
 
+@njit(cache=True)
+def body_twist(jacobian: NDArray[np.float64], dofs: NDArray[np.int64],
+               velocities: NDArray[np.float64]) -> tuple[float, float, float, float, float,
+                                                         float]:
+    """(w, v_o) = J q': the node's world angular velocity and its origin's world velocity
+    (the kinematics behind the module docstring's virtual work; a point r from the origin
+    moves at v_o + w x r)."""
+    wx = wy = wz = vx = vy = vz = 0.0
+    for c in range(dofs.shape[0]):
+        rate = velocities[dofs[c]]
+        wx += jacobian[0, c] * rate
+        wy += jacobian[1, c] * rate
+        wz += jacobian[2, c] * rate
+        vx += jacobian[3, c] * rate
+        vy += jacobian[4, c] * rate
+        vz += jacobian[5, c] * rate
+    return wx, wy, wz, vx, vy, vz
+
+
 class PendingWrenches:
     """The wrenches a step's loads put on body nodes, summed about each node's origin in
     Python floats (``add``) until ``flush`` adds them to ``tau`` in one compiled call. Each

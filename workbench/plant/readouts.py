@@ -10,9 +10,10 @@ from typing import TYPE_CHECKING, Any
 
 import dartpy as dart
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
+from .body_forces import body_twist, three_floats
 from .contact import CONTACT_ITERATIONS, WheelContact
 from .initial_state import heading_vector
 from .road_surface import FlatRoad
@@ -109,6 +110,40 @@ class PlantReadouts:
                      for i in range(node.getNumDependentGenCoords())], dtype=np.int64)
             entry = cache[key] = (node.getJacobian(self._world), dofs)
         return entry
+
+    def velocities(self) -> NDArray[np.float64]:
+        """The skeleton's generalised velocities q' (DART's order), read once a state (the
+        array is shared: do not modify it)."""
+        cache = self._step_cache()
+        qd = cache.get("velocities")
+        if qd is None:
+            qd = cache["velocities"] = self.skeleton.getVelocities()
+        return qd
+
+    def point_velocity(self, body_name: str, point_world: ArrayLike
+                       ) -> tuple[float, float, float]:
+        """World velocity (m/s) of the material point of a body at ``point_world``:
+        v_p = J_v q' + (J_w q') x (p - o) from its node's world Jacobian at the origin o (the
+        same per-state Jacobian as ``apply_body_force``'s)."""
+        node_name = self.built.body_node.get(body_name)
+        if node_name is None:
+            self._node_of(body_name)  # ModelError naming the unknown body
+        px, py, pz = three_floats(point_world)
+        ox, oy, oz = self._origin(node_name)
+        rx, ry, rz = px - ox, py - oy, pz - oz
+        wx, wy, wz, vx, vy, vz = self._twist(node_name)
+        return vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx
+
+    def _twist(self, node_name: str) -> tuple[float, float, float, float, float, float]:
+        """(w, v_o) of a body node in world axes from its per-state Jacobian
+        (``body_forces.body_twist``), cached until the state changes."""
+        cache = self._step_cache()
+        key = ("twist", node_name)
+        twist = cache.get(key)
+        if twist is None:
+            jacobian, dofs = self._world_jacobian(node_name)
+            twist = cache[key] = body_twist(jacobian, dofs, self.velocities())
+        return twist
 
     # ------------------------------------------------------------------ named state
     def state(self) -> PlantState:
@@ -333,13 +368,12 @@ class PlantReadouts:
     def _wheel_contact(self, wheel: str) -> WheelContact:
         """One wheel's ``WheelContact`` (``contact.py``'s equations in Python floats: numpy
         costs more per call on 3-vectors than the arithmetic): the point of ``_rim_contact``,
-        the material point's velocity v_c + w x (p - c), the wheel frame f = unit(a x n),
+        the material point's velocity v_c + w x (p - c) (w, v_c = J q' from the wheel
+        node's per-state Jacobian, which its tyre wrench uses too), the wheel frame f = unit(a x n),
         l = n x f, the camber asin(a . n)."""
-        node = self.wheel_nodes[wheel]
         road = self.road
         (px, py, pz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz) = self._rim_contact(wheel)
-        wx_, wy_, wz_ = node.getAngularVelocity().tolist()
-        vx, vy, vz = node.getLinearVelocity().tolist()
+        wx_, wy_, wz_, vx, vy, vz = self._twist(f"{wheel}_wheel")
         dx, dy, dz = px - cx, py - cy, pz - cz
         fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
         norm = math.sqrt(fx * fx + fy * fy + fz * fz)
