@@ -68,6 +68,8 @@ class PendingWrenches:
     def __init__(self, tau: NDArray[np.float64]) -> None:
         self.tau = tau
         self.nodes: dict[str, tuple[NDArray[np.float64], NDArray[np.int64], list[float]]] = {}
+        self._dof_sets: dict[str, frozenset[int]] = {}
+        """Each node's dofs as a set, for ``touches`` (a node's dofs never change)."""
 
     def add(self, node_name: str, jacobian: NDArray[np.float64], dofs: NDArray[np.int64],
             rx: float, ry: float, rz: float, fx: float, fy: float, fz: float,
@@ -79,6 +81,8 @@ class PendingWrenches:
             if entry is not None:
                 self.flush()
             entry = self.nodes[node_name] = (jacobian, dofs, [0.0] * 6)
+            if node_name not in self._dof_sets:
+                self._dof_sets[node_name] = frozenset(dofs.tolist())
         wrench = entry[2]
         wrench[0] += ry * fz - rz * fy + tx
         wrench[1] += rz * fx - rx * fz + ty
@@ -89,16 +93,19 @@ class PendingWrenches:
 
     def touches(self, dof: int) -> bool:
         """Whether a pending wrench acts on skeleton dof ``dof``."""
-        return any(dof in entry[1] for entry in self.nodes.values())
+        sets = self._dof_sets
+        return any(dof in sets[name] for name in self.nodes)
 
     def flush(self) -> None:
         """Add every pending wrench to ``tau`` (one compiled call) and forget them."""
         if not self.nodes:
             return
-        entries = tuple(self.nodes.values())
+        entries = self.nodes.values()
+        jacobians = tuple([e[0] for e in entries])
+        dofs = tuple([e[1] for e in entries])
+        wrenches = tuple([tuple(e[2]) for e in entries])
         self.nodes.clear()
-        add_body_wrenches(self.tau, tuple(e[0] for e in entries), tuple(e[1] for e in entries),
-                          tuple(tuple(e[2]) for e in entries))
+        add_body_wrenches(self.tau, jacobians, dofs, wrenches)
 
     def clear(self) -> None:
         """Forget the pending wrenches (a reset, ``clear_forces``)."""
@@ -107,8 +114,11 @@ class PendingWrenches:
 
 def three_floats(vector: ArrayLike) -> tuple[float, float, float]:
     """A 3-vector (list, tuple or array of any shape with three entries) as floats."""
-    if isinstance(vector, (list, tuple)) and len(vector) == 3:
+    kind = type(vector)
+    if (kind is tuple or kind is list) and len(vector) == 3:
         x, y, z = vector
+        if type(x) is float and type(y) is float and type(z) is float:
+            return x, y, z
         if isinstance(x, (int, float)) and isinstance(y, (int, float)) and isinstance(
                 z, (int, float)):
             return float(x), float(y), float(z)

@@ -9,7 +9,8 @@ cost one call instead of five to nine."""
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, Sequence
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,10 +22,14 @@ if TYPE_CHECKING:
     from .skeleton import PlantSkeleton
 
 
+NO_TORQUE = (0.0, 0.0, 0.0)
+"""``apply_body_wrench``'s default torque (a pure force)."""
+
+
 class PlantForces:
     """The force inputs of ``BicyclePlant`` (module docstring)."""
 
-    built: "PlantSkeleton"
+    built: PlantSkeleton
     skeleton: Any
     dof: dict[str, int]
     n: int
@@ -52,7 +57,7 @@ class PlantForces:
 
     def apply_body_wrench(self, body_name: str, force_world: ArrayLike,
                           point_world: ArrayLike,
-                          torque_world: ArrayLike = (0.0, 0.0, 0.0)) -> None:
+                          torque_world: ArrayLike = NO_TORQUE) -> None:
         """Apply a force (N, world axes) at a world point of a body and a torque (N m, world
         axes) on it, for the coming step: generalised force J_w^T (r x f + m) + J_v^T f
         (``apply_body_force``'s, plus J_w^T m for the torque m). A couple of forces
@@ -62,7 +67,8 @@ class PlantForces:
         compiled call for all nodes before the step (``body_forces``)."""
         fx, fy, fz = three_floats(force_world)
         px, py, pz = three_floats(point_world)
-        tx, ty, tz = three_floats(torque_world)
+        tx, ty, tz = (0.0, 0.0, 0.0) if torque_world is NO_TORQUE else three_floats(
+            torque_world)
         if not math.isfinite(fx * fx + fy * fy + fz * fz + px * px + py * py + pz * pz
                              + tx * tx + ty * ty + tz * tz):
             raise ModelError("force, point and torque must be finite", field="force",
