@@ -69,8 +69,7 @@ class JointedPedalling:
         total = 0.0
         for side, force_xz in (("right", load.right), ("left", load.left)):
             force = rotation @ np.array([force_xz[0], 0.0, force_xz[1]])
-            plant.rider.apply_pedal_force(side, force)
-            total += plant.rider.leg_power(side, force)
+            total += plant.rider.apply_pedal_force(side, force)
         self.crank_torque = load.torque
         self.pedal_power = total
         self.work += total * plant.dt

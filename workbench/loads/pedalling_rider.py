@@ -269,31 +269,13 @@ class PedallingRider:
             frame_force += forces.sum(axis=0) - masses.sum() * gravity
             frame_moment += (_cross_rows(moved - saddle, forces).sum(axis=0)
                              - _cross_rows(still - saddle, masses * gravity).sum(axis=0))
-        _apply_wrench(plant, "rear_frame", frame_force, frame_moment, saddle)
+        plant.apply_body_wrench("rear_frame", frame_force, saddle, frame_moment)
 
 
 def _cross_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     """Row-wise a x b for (k, 3) arrays, written out (np.cross is slow on small arrays)."""
     return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1], a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
                      a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1)
-
-
-def _apply_wrench(plant: Any, body: str, force: NDArray[np.float64],
-                  moment: NDArray[np.float64], point: NDArray[np.float64]) -> None:
-    """Apply a force at ``point`` and a moment with two body forces: the couple M is f at
-    point + u and -f at point, f = M x u, with u a unit vector perpendicular to M
-    (u x (M x u) = M)."""
-    size = float(np.linalg.norm(moment))
-    if size < 1e-12:
-        plant.apply_body_force(body, force, point)
-        return
-    axis = moment / size
-    helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    u = _cross_rows(axis[None, :], helper[None, :])[0]
-    u /= np.linalg.norm(u)
-    couple = _cross_rows(moment[None, :], u[None, :])[0]
-    plant.apply_body_force(body, force - couple, point)
-    plant.apply_body_force(body, couple, point + u)
 
 
 UPPER_BODY = ("rider_torso", "rider_shoulders", "rider_head")
@@ -402,7 +384,7 @@ class UpperBodyLean:
         moment = (_cross_rows(moved - point, forces).sum(axis=0)
                   - _cross_rows(still - point, masses * gravity).sum(axis=0)
                   - self.spin_inertia * acceleration * rotation[:, 0])
-        _apply_wrench(plant, "rear_frame", force, moment, point)
+        plant.apply_body_wrench("rear_frame", force, point, moment)
 
 
 RIDE_COLUMNS = ("t", "x", "y", "speed", "roll", "steer", "lean", "crank_angle",

@@ -106,11 +106,12 @@ class PlantForces:
         world-axes force at the rear hub) for the coming step. Not counted in
         ``joint_power``."""
         values = np.asarray(force, dtype=float)
-        if not np.all(np.isfinite(values)):
+        if not all(map(math.isfinite, values.ravel().tolist())):
             raise ModelError("generalised force must be finite", field="force",
                              value=values.tolist())
         index = np.asarray(dofs, dtype=int)
-        if np.any(index < 0) or np.any(index >= self.n):
+        indices = index.ravel().tolist()
+        if indices and (min(indices) < 0 or max(indices) >= self.n):
             raise ModelError(f"dof index out of range 0..{self.n - 1}", field="dofs",
                              value=index.tolist())
         self._tau[index] += values

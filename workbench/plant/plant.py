@@ -326,7 +326,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self.status_reason = reason
 
     def _check_status(self) -> None:
-        if not math.isfinite(sum(self.skeleton.getVelocities().tolist())):
+        if not math.isfinite(sum(self.velocities().tolist())):
             self._diverge(f"the state became NaN or infinite at t = {self.time:.4f} s")
             return
         sin_roll = self._sin_roll()

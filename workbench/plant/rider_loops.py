@@ -403,16 +403,18 @@ class RiderConstraints:
             worst = max(worst, float(np.linalg.norm(gap)))
         return worst
 
-    def apply_pedal_force(self, side: str, force_world: NDArray[np.float64]) -> None:
+    def apply_pedal_force(self, side: str, force_world: NDArray[np.float64]) -> float:
         """The leg joint torques with which the leg pushes its pedal with ``force_world`` (N):
         tau = J^T F over the leg's hip, knee and ankle dofs, J the linear Jacobian of the
         foot's pedal point (virtual work: tau . q'_leg = F . v_pedal relative to the
-        pelvis). The constraint passes F to the crank; the reaction acts on the pelvis."""
+        pelvis). The constraint passes F to the crank; the reaction acts on the pelvis.
+        Returns their power at the present rates (``leg_power``'s, from the same Jacobian)."""
         leg = self.legs[SIDES.index(side)]
         jac = self.skeleton.getLinearJacobian(leg["foot"], leg["foot_offset"], self.world)
         dofs = leg["dofs"]
         torques = np.asarray(force_world, float) @ jac[:, dofs]
         self.plant.apply_generalized_force(dofs, torques)
+        return float(torques @ self.plant.velocities()[dofs])
 
     def leg_power(self, side: str, force_world: NDArray[np.float64]) -> float:
         """Power (W) of ``apply_pedal_force``'s torques at the present rates."""
