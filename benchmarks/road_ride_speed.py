@@ -21,7 +21,7 @@ figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared m
 Prints microseconds per step, each as a ratio to the bare step, and how much faster than real
 time each runs; ``--loads`` adds where a bends step's time goes (each load's ``apply`` and
 the plant's own step and status check, timed around the calls, and the part of the loads'
-time spent in the plant's ``apply_body_force``).
+time spent in the plant's ``apply_body_wrench``, which ``apply_body_force`` calls).
 """
 
 from __future__ import annotations
@@ -157,23 +157,25 @@ def load_breakdown(seconds: float) -> Counter:
             spent[self.name] += clock() - start
 
     plant.loads = [Timed(load) for load in plant.loads]
-    apply_body_force = plant.apply_body_force
+    apply_body_wrench = plant.apply_body_wrench
     inside = Counter()
 
-    def timed_body_force(*args) -> None:
+    def timed_body_wrench(*args) -> None:
         start = clock()
-        apply_body_force(*args)
-        inside["apply_body_force"] += clock() - start
+        apply_body_wrench(*args)
+        inside["apply_body_wrench"] += clock() - start
 
-    # The plant's own share of the loads' time: its apply_body_force, called by the tyre
-    # load (four a step) and drag (one); timed around the calls, not subtracted.
-    plant.apply_body_force = timed_body_force
+    # The plant's own share of the loads' time: its apply_body_wrench (apply_body_force
+    # calls it), called by the tyre load (one a wheel) and drag (one); timed around the
+    # calls, not subtracted. The one compiled call that adds them to tau before the step is
+    # in the plant's own time.
+    plant.apply_body_wrench = timed_body_wrench
     steps = round(seconds / COURSE_DT)
     start = clock()
     plant.step(steps)
     total = clock() - start
     spent["plant (step, contacts, status)"] = total - sum(spent.values())
-    spent["  of the loads: apply_body_force"] = inside["apply_body_force"]
+    spent["  of the loads: apply_body_wrench"] = inside["apply_body_wrench"]
     return Counter({name: value / steps * 1e6 for name, value in spent.items()})
 
 
@@ -213,10 +215,10 @@ def main() -> None:
     if args.loads:
         print("a bends step, by load (us):")
         breakdown = load_breakdown(args.seconds)
-        inside = breakdown.pop("  of the loads: apply_body_force")
+        inside = breakdown.pop("  of the loads: apply_body_wrench")
         for name, us in breakdown.most_common():
             print(f"  {name:32s} {us:8.1f}")
-        print(f"  {'(of the loads: apply_body_force)':32s} {inside:8.1f}")
+        print(f"  {'(of the loads: apply_body_wrench)':32s} {inside:8.1f}")
 
 
 if __name__ == "__main__":
