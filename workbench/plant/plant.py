@@ -18,7 +18,7 @@ The plant is assembled from its parts:
 Loads are objects with ``apply(plant) -> None``, called before every step in the order of
 their ``phase`` ("forces", then "contact", then "meters"; within a phase the order added). A
 load reads the plant's public state and adds forces through ``apply_body_force``,
-``apply_joint_torque`` and ``apply_generalized_force``; they act for the coming step only (held
+``apply_body_wrench``, ``apply_joint_torque`` and ``apply_generalized_force`` (``forces.py``); they act for the coming step only (held
 constant over it). The state changes only through ``reset``, ``set_state``,
 ``set_configuration`` and ``step`` (poses and contacts are cached per step on that basis).
 """
