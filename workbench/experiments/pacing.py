@@ -53,8 +53,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from ..course.course import Course
-from ..reduced.martin_pointmass import MIN_DRIVE_SPEED, PointMassResult, RiderBike, SteadyWind
-from ..reduced.wprime import CriticalPower
+from ..reduced.martin_pointmass import (
+    MIN_DRIVE_SPEED,
+    PointMassResult,
+    PowerProfile,
+    RiderBike,
+    SteadyWind,
+    simulate,
+)
+from ..reduced.wprime import CriticalPower, wprime_balance
 
 DEFAULT_RESOLUTION_M = 10.0
 """Collocation grid spacing along the course (m)."""
@@ -66,6 +73,12 @@ COMPLEMENTARITY_WEIGHT = 1e-2
 """Weight of the p_up p_down term, relative to the finish time (see ``optimal_plan``)."""
 IPOPT_OPTIONS = {"print_level": 0, "sb": "yes", "max_iter": 3000, "tol": 1e-8,
                  "mu_strategy": "adaptive"}
+COARSE_FACTOR = 4
+TWO_LEVEL_MIN_NODES = 2000
+WARM_COMPLEMENTARITY_WEIGHT = 1.0
+WARM_OPTIONS = dict(IPOPT_OPTIONS, mu_strategy="monotone", mu_init=1e-8,
+                    warm_start_init_point="yes", bound_push=1e-8, bound_frac=1e-8)
+GUESS_RTOL = 1e-6
 """IPOPT's settings: on a 20 km climb and descent the adaptive barrier update converges in
 22 iterations, the monotone default in 80 (500 without the complementarity term: it shrank
 the barrier parameter to 1e-9 far from the optimum and crawled)."""
@@ -143,7 +156,8 @@ def course_nodes(course: Course, resolution_m: float) -> NDArray[np.float64]:
 def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
                  limit: PowerLimit, guess: PointMassResult, *, wind: SteadyWind | None = None,
                  start_speed: float = 8.0,
-                 resolution_m: float = DEFAULT_RESOLUTION_M) -> PacingPlan:
+                 resolution_m: float = DEFAULT_RESOLUTION_M,
+                 coarse_factor: int = COARSE_FACTOR) -> PacingPlan:
     """The minimum-time power plan over ``course`` (module docstring), from the ``guess``
     run's speed and time (a constant-power run of ``pointmass.simulate``).
 
@@ -164,7 +178,81 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
         raise ModelError(f"must be at least the critical power ({physiology.cp:g} W)",
                          field="pmax", value=limit.max_power)
     wind = wind or SteadyWind()
-    s = course_nodes(course, resolution_m)
+    fine = course_nodes(course, resolution_m)
+    time_ref = max(guess.time_s, 1.0)
+    guess_power = float(np.clip(np.median(guess.power), 0.0, limit.max_power))
+    guess_t = np.interp(fine, guess.distance, guess.time)
+    start_guess = {
+        "v": np.maximum(np.interp(fine, guess.distance, guess.speed), MIN_DRIVE_SPEED),
+        "up": np.full(fine.size, max(guess_power - physiology.cp, 0.0) / physiology.cp),
+        "down": np.full(fine.size, max(physiology.cp - guess_power, 0.0) / physiology.cp),
+        "omega": (np.clip(1.0 - guess_t * max(guess_power - physiology.cp, 0.0)
+                          / physiology.wprime, 0.0, 1.0) if physiology.wprime > 0.0
+                  else np.zeros(fine.size)),
+    }
+    started = time.perf_counter()
+    iterations = 0
+    coarse_step = coarse_factor * resolution_m
+    if coarse_factor > 1 and fine.size > TWO_LEVEL_MIN_NODES:
+        coarse = course_nodes(course, coarse_step)
+        values, count = _solve(course, rider, physiology, limit, wind, start_speed, coarse,
+                               {k: np.interp(coarse, fine, x) for k, x in start_guess.items()},
+                               time_ref, IPOPT_OPTIONS, COMPLEMENTARITY_WEIGHT)
+        iterations += count
+        start_guess = _ridden_guess(course, rider, physiology, wind, start_speed, coarse,
+                                    values, fine)
+        options, complementarity = WARM_OPTIONS, WARM_COMPLEMENTARITY_WEIGHT
+    else:
+        options, complementarity = IPOPT_OPTIONS, COMPLEMENTARITY_WEIGHT
+    values, count = _solve(course, rider, physiology, limit, wind, start_speed, fine,
+                           start_guess, time_ref, options, complementarity)
+    iterations += count
+    elapsed = time.perf_counter() - started
+    cp, w0 = physiology.cp, physiology.wprime
+    point = course.at(fine)
+    per_metre = 1.0 / (values["v"] * np.cos(np.arctan(np.asarray(point.gradient))))
+    h = np.diff(fine)
+    elapsed_t = np.concatenate([[0.0], np.cumsum(0.5 * h * (per_metre[1:] + per_metre[:-1]))])
+    up_w, down_w = cp * values["up"], cp * values["down"]
+    return PacingPlan(
+        distance=fine, gradient=np.asarray(point.gradient, dtype=float),
+        power=np.clip(cp + up_w - down_w, 0.0, None), speed=values["v"], time=elapsed_t,
+        wprime=w0 * values["omega"] if w0 > 0.0 else np.zeros(fine.size),
+        overlap_w=float(np.max(np.minimum(up_w, down_w))),
+        iterations=iterations, solve_seconds=elapsed)
+
+
+def _ridden_guess(course: Course, rider: RiderBike, physiology: CriticalPower,
+                  wind: SteadyWind, start_speed: float, coarse: NDArray[np.float64],
+                  values: dict[str, NDArray[np.float64]],
+                  fine: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
+    """A start for the fine grid from the coarse plan ``values``: its power (linear between
+    the coarse nodes) ridden forward by the point-mass model, whose speed and Skiba W'
+    balance at the fine nodes satisfy the fine grid's dynamics to its discretisation error.
+    (Interpolating the coarse states instead leaves them off the fine dynamics where the
+    wind or gradient jumps inside a coarse interval, and IPOPT spends iterations there.)"""
+    cp = physiology.cp
+    coarse_power = cp * (1.0 + values["up"] - values["down"])
+    ridden = simulate(course, rider, PowerProfile(coarse, coarse_power), start_speed=start_speed,
+                      wind=wind, rtol=GUESS_RTOL)
+    power = np.interp(fine, coarse, coarse_power)
+    if not ridden.finished:
+        return {k: np.interp(fine, coarse, x) for k, x in values.items()}
+    elapsed = np.interp(fine, ridden.distance, ridden.time)
+    omega = (np.clip(wprime_balance(elapsed, power, physiology) / physiology.wprime, 0.0, 1.0)
+             if physiology.wprime > 0.0 else np.zeros(fine.size))
+    return {"v": np.maximum(np.interp(fine, ridden.distance, ridden.speed), MIN_DRIVE_SPEED),
+            "up": np.maximum(power - cp, 0.0) / cp, "down": np.maximum(cp - power, 0.0) / cp,
+            "omega": omega}
+
+
+def _solve(course: Course, rider: RiderBike, physiology: CriticalPower, limit: PowerLimit,
+           wind: SteadyWind, start_speed: float, s: NDArray[np.float64],
+           initial: dict[str, NDArray[np.float64]], time_ref: float,
+           options: dict,
+           complementarity: float) -> tuple[dict[str, NDArray[np.float64]], int]:
+    """One IPOPT solve of the transcription on the nodes ``s`` from ``initial`` (v, up, down,
+    omega at the nodes): the values at the optimum and IPOPT's iterations."""
     n = s.size - 1
     h = float(s[1] - s[0])
     point = course.at(s)
@@ -176,11 +264,9 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
     headwind = ca.DM(wind.headwind(point.heading))
     k_air = 0.5 * rider.rho * (rider.cda + rider.wheel_drag_area)
     cp, w0 = physiology.cp, physiology.wprime
-    time_ref = max(guess.time_s, 1.0)
 
     opti = ca.Opti()
     v = opti.variable(n + 1)
-    tau = opti.variable(n + 1)        # t / time_ref
     up = opti.variable(n + 1)         # p_up / CP
     down = opti.variable(n + 1)       # p_down / CP
     power = cp * (1.0 + up - down)
@@ -194,9 +280,7 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
         return state[1:] - state[:-1] - 0.5 * h * (rate[1:] + rate[:-1])
 
     opti.subject_to(trapezoid(v, dv_ds) == 0)
-    opti.subject_to(trapezoid(tau, per_metre / time_ref) == 0)
     opti.subject_to(v[0] == start_speed)
-    opti.subject_to(tau[0] == 0)
     opti.subject_to(opti.bounded(MIN_DRIVE_SPEED, v, MAX_SPEED))
     opti.subject_to(opti.bounded(0.0, down, 1.0))
     if w0 > 0.0:
@@ -206,6 +290,7 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
         opti.subject_to(omega[0] == 1.0)
         opti.subject_to(opti.bounded(0.0, omega, 1.0))
         opti.subject_to(up >= 0)
+        opti.set_initial(omega, initial["omega"])
     else:
         omega = ca.MX.zeros(n + 1)
         opti.subject_to(up == 0)
@@ -213,26 +298,18 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
         opti.subject_to(up <= (limit.max_power - cp) / cp)
     else:
         opti.subject_to(power <= limit.symbolic(v))
+    finish = h * (ca.sum1(per_metre) - 0.5 * (per_metre[0] + per_metre[-1]))  # trapezoid
     change = up[1:] - up[:-1] - down[1:] + down[:-1]
-    opti.minimize(tau[-1] + SMOOTHING_WEIGHT * ca.sumsqr(change) / n
-                  + COMPLEMENTARITY_WEIGHT * ca.dot(up, down) / n)
-
-    guess_v = np.interp(s, guess.distance, guess.speed)
-    guess_t = np.interp(s, guess.distance, guess.time)
-    guess_power = float(np.clip(np.median(guess.power), 0.0, limit.max_power))
-    opti.set_initial(v, np.maximum(guess_v, MIN_DRIVE_SPEED))
-    opti.set_initial(tau, guess_t / time_ref)
-    opti.set_initial(up, max(guess_power - cp, 0.0) / cp)
-    opti.set_initial(down, max(cp - guess_power, 0.0) / cp)
-    if w0 > 0.0:
-        spent = np.clip(guess_t * max(guess_power - cp, 0.0) / w0, 0.0, 1.0)
-        opti.set_initial(omega, 1.0 - spent)
+    opti.minimize(finish / time_ref + SMOOTHING_WEIGHT * ca.sumsqr(change) / n
+                  + complementarity * ca.dot(up, down) / n)
+    opti.set_initial(v, initial["v"])
+    opti.set_initial(up, initial["up"])
+    opti.set_initial(down, initial["down"])
     # MX kept (no "expand"): the expressions are whole vectors, cheap to evaluate as they are,
     # and expanding them to scalar SX cost 15 s on a 40 km course; bounds on single
     # variables go to IPOPT as bounds, not as constraints with slacks
     opti.solver("ipopt", {"expand": False, "detect_simple_bounds": True, "print_time": False},
-                IPOPT_OPTIONS)
-    started = time.perf_counter()
+                options)
     try:
         solution = opti.solve()
     except RuntimeError:
@@ -241,15 +318,9 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
                          " for this power at the lowest speed the model rides "
                          f"({MIN_DRIVE_SPEED:g} m/s), or the limits contradict",
                          field="pace", value=course.name) from None
-    elapsed = time.perf_counter() - started
-    up_w = cp * np.asarray(solution.value(up)).ravel()
-    down_w = cp * np.asarray(solution.value(down)).ravel()
-    return PacingPlan(
-        distance=s, gradient=np.asarray(point.gradient, dtype=float),
-        power=np.clip(cp + up_w - down_w, 0.0, None),
-        speed=np.asarray(solution.value(v)).ravel(),
-        time=time_ref * np.asarray(solution.value(tau)).ravel(),
-        wprime=(w0 * np.asarray(solution.value(omega)).ravel() if w0 > 0.0
-                else np.zeros(n + 1)),
-        overlap_w=float(np.max(np.minimum(up_w, down_w))),
-        iterations=int(opti.stats()["iter_count"]), solve_seconds=elapsed)
+    values = {"v": np.asarray(solution.value(v)).ravel(),
+              "up": np.asarray(solution.value(up)).ravel(),
+              "down": np.asarray(solution.value(down)).ravel(),
+              "omega": (np.asarray(solution.value(omega)).ravel() if w0 > 0.0
+                        else np.zeros(n + 1))}
+    return values, int(opti.stats()["iter_count"])

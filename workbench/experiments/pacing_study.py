@@ -38,7 +38,7 @@ from ..reduced.martin_pointmass import (
 )
 from ..reduced.power_metrics import mean_power, normalized_power
 from ..reduced.wprime import CriticalPower, wprime_balance
-from .pacing import DEFAULT_RESOLUTION_M, PacingPlan, PowerLimit, optimal_plan
+from .pacing import COARSE_FACTOR, DEFAULT_RESOLUTION_M, PacingPlan, PowerLimit, optimal_plan
 from .time_trial import TimeTrialResult, time_trial
 
 DEFAULT_PMAX_FACTOR = 1.5
@@ -179,9 +179,10 @@ def best_constant_power(course: Course, rider: RiderBike, physiology: CriticalPo
 def pace(course: Course, rider: RiderBike, physiology: CriticalPower, *,
          limit: PowerLimit | None = None, wind: SteadyWind | None = None, start_speed: float = 8.0,
          resolution_m: float = DEFAULT_RESOLUTION_M, model: str = "pointmass",
-         bike_model: str = "benchmark") -> PacingResult:
+         bike_model: str = "benchmark", coarse_factor: int = COARSE_FACTOR) -> PacingResult:
     """The optimal plan over ``course`` against the best constant power (module docstring);
-    ``model="dart"`` also rides the plan on the 3D plant (minutes, not seconds)."""
+    ``model="dart"`` also rides the plan on the 3D plant (minutes, not seconds);
+    ``coarse_factor`` as in ``optimal_plan`` (1: one solve on the fine grid)."""
     if model not in ("pointmass", "dart"):
         raise ModelError("must be pointmass or dart", field="--model", value=model)
     if not (math.isfinite(start_speed) and MIN_DRIVE_SPEED <= start_speed <= 30.0):
@@ -195,7 +196,8 @@ def pace(course: Course, rider: RiderBike, physiology: CriticalPower, *,
     power, constant = best_constant_power(course, rider, physiology, limit, wind=wind,
                                           start_speed=start_speed)
     plan = optimal_plan(course, rider, physiology, limit, constant, wind=wind,
-                        start_speed=start_speed, resolution_m=resolution_m)
+                        start_speed=start_speed, resolution_m=resolution_m,
+                        coarse_factor=coarse_factor)
     profile = PowerProfile(plan.distance, plan.power)
     resimulated = simulate(course, rider, profile, start_speed=start_speed, wind=wind,
                            rtol=RTOL)
