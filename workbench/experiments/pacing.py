@@ -14,13 +14,23 @@ The problem, over horizontal distance s from 0 to the course length L:
 with V_a = V + headwind(s). Gradient G and headwind are the course's at each node, as
 ``pointmass.simulate`` interpolates them.
 
-Transcription: trapezoidal collocation on a uniform grid of ``resolution_m`` (states t, V,
+Transcription: trapezoidal collocation on a uniform grid of ``resolution_m`` (states V and
 W' and power at the nodes; each interval's dynamics the mean of its end values), i.e. power
 linear in distance between nodes, which is what ``pointmass.PowerProfile`` rides, so the
-plan re-simulates forward on the same footing. CasADi's ``Opti`` builds the problem from
-vector expressions (a 40 km course at 10 m is 4001 nodes, 20 005 unknowns) and IPOPT (with
-MUMPS, bundled in CasADi's wheels) solves it with exact Hessians, the field's standard
-for direct collocation of such problems.
+plan re-simulates forward on the same footing. The time is not a state: t(L) is the
+trapezoid sum of dt/ds, and t at the nodes its running sum after the solve (the same
+numbers as a collocated time state, 4000 fewer unknowns and constraints on 40 km). CasADi's
+``Opti`` builds the problem from vector expressions (a 40 km course at 10 m is 4001 nodes,
+16 004 unknowns) and IPOPT (with MUMPS, bundled in CasADi's wheels) solves it with exact
+Hessians, the field's standard for direct collocation of such problems.
+
+Long courses (over TWO_LEVEL_MIN_NODES nodes) are solved in two levels: first on a grid
+COARSE_FACTOR times coarser (40 m), from the constant-power ride, to a loose tolerance; then
+on the fine grid from that plan ridden forward (``_ridden_guess``), with a monotone barrier
+started small (WARM_OPTIONS). On the Atkinson windy 40 km that is about 30 iterations on
+1001 nodes and 20 on 4001, against 51 on 4001 from the constant-power ride: 40 % less CPU
+(benchmarks/pace_speed.py, docs/pacing.md). The two ends are different local optima of the
+same problem: 3536.548 s against 3536.540 s there.
 
 Skiba's two branches meet at P = CP with a kink in dW'/dt (slope -1 above, -(W'0 - W')/W'0
 below); a Newton-type solver stalls on such a kink. So power is split into two controls,
@@ -73,15 +83,29 @@ COMPLEMENTARITY_WEIGHT = 1e-2
 """Weight of the p_up p_down term, relative to the finish time (see ``optimal_plan``)."""
 IPOPT_OPTIONS = {"print_level": 0, "sb": "yes", "max_iter": 3000, "tol": 1e-8,
                  "mu_strategy": "adaptive"}
-COARSE_FACTOR = 4
-TWO_LEVEL_MIN_NODES = 2000
-WARM_COMPLEMENTARITY_WEIGHT = 1.0
-WARM_OPTIONS = dict(IPOPT_OPTIONS, mu_strategy="monotone", mu_init=1e-8,
-                    warm_start_init_point="yes", bound_push=1e-8, bound_frac=1e-8)
-GUESS_RTOL = 1e-6
 """IPOPT's settings: on a 20 km climb and descent the adaptive barrier update converges in
 22 iterations, the monotone default in 80 (500 without the complementarity term: it shrank
 the barrier parameter to 1e-9 far from the optimum and crawled)."""
+TWO_LEVEL_MIN_NODES = 2000
+"""Fine grids of more nodes than this (courses over 20 km at 10 m) are solved in two levels
+(module docstring); shorter ones in one solve, which takes seconds there."""
+COARSE_FACTOR = 4
+"""The first level's spacing, in fine spacings (40 m at 10 m; 8 cost more CPU on the windy
+40 km, 2.8 s against 2.3 s, measured once)."""
+COARSE_OPTIONS = dict(IPOPT_OPTIONS, tol=1e-5)
+"""The first level only seeds the second: a loose tolerance (a quarter less CPU on the windy
+40 km than 1e-8, the same fine plan to 1 ms)."""
+WARM_OPTIONS = dict(IPOPT_OPTIONS, mu_strategy="monotone", mu_init=1e-8,
+                    warm_start_init_point="yes", bound_push=1e-8, bound_frac=1e-8)
+"""The second level starts next to its optimum: a small monotone barrier, the start kept
+off the bounds by 1e-8 only (the adaptive update, or mu_init 1e-6, took 40 iterations
+there, about twice)."""
+WARM_COMPLEMENTARITY_WEIGHT = 1.0
+"""COMPLEMENTARITY_WEIGHT in the second level: at the small barrier the 1e-2 term left
+overlaps of 3-6 W where W' is empty (harmless to the plan, as the term moves no optimum,
+but over ``PacingPlan.overlap_w``'s 2 W); 1 clears them (0.55 W on the windy 40 km)."""
+GUESS_RTOL = 1e-6
+"""Relative tolerance of the forward ride that seeds the second level."""
 
 
 @dataclass(frozen=True)
@@ -137,7 +161,9 @@ class PacingPlan:
     overlap_w: float
     """Largest min(p_up, p_down) over the nodes (W): 0 when the split is complementary."""
     iterations: int
+    """IPOPT's iterations, both levels' when the course was solved in two."""
     solve_seconds: float
+    """Wall time of the solve (s): both levels, their set-up and the ride between them."""
 
     @property
     def time_s(self) -> float:
@@ -159,7 +185,9 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
                  resolution_m: float = DEFAULT_RESOLUTION_M,
                  coarse_factor: int = COARSE_FACTOR) -> PacingPlan:
     """The minimum-time power plan over ``course`` (module docstring), from the ``guess``
-    run's speed and time (a constant-power run of ``pointmass.simulate``).
+    run's speed and time (a constant-power run of ``pointmass.simulate``); in two levels
+    when the grid has over TWO_LEVEL_MIN_NODES nodes and ``coarse_factor`` > 1 (1: always
+    one solve on the fine grid, the baseline of benchmarks/pace_speed.py).
 
     Two small terms join the finish time in the objective, both scaled per node:
 
@@ -192,12 +220,12 @@ def optimal_plan(course: Course, rider: RiderBike, physiology: CriticalPower,
     }
     started = time.perf_counter()
     iterations = 0
-    coarse_step = coarse_factor * resolution_m
+    coarse_step = min(coarse_factor * resolution_m, 1000.0)
     if coarse_factor > 1 and fine.size > TWO_LEVEL_MIN_NODES:
         coarse = course_nodes(course, coarse_step)
         values, count = _solve(course, rider, physiology, limit, wind, start_speed, coarse,
                                {k: np.interp(coarse, fine, x) for k, x in start_guess.items()},
-                               time_ref, IPOPT_OPTIONS, COMPLEMENTARITY_WEIGHT)
+                               time_ref, COARSE_OPTIONS, COMPLEMENTARITY_WEIGHT)
         iterations += count
         start_guess = _ridden_guess(course, rider, physiology, wind, start_speed, coarse,
                                     values, fine)
