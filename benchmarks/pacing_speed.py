@@ -48,7 +48,7 @@ def main() -> None:
     baseline = time.perf_counter() - start
     nodes = result.plan.distance.size
     print(f"course: {course.length / 1000:.0f} km, {nodes} nodes at {RESOLUTION_M:g} m "
-          f"({5 * nodes} unknowns); plan {result.time_s:.1f} s vs constant "
+          f"({4 * nodes} unknowns); plan {result.time_s:.1f} s vs constant "
           f"{result.constant_power_w:.1f} W {result.constant_power_time_s:.1f} s "
           f"(saving {result.saving_percent:.2f} %), re-simulated {result.resimulated_time_s:.1f} s")
     print(f"IPOPT: {result.plan.iterations} iterations, {result.plan.solve_seconds:.2f} s in "
