@@ -30,7 +30,9 @@ on the fine grid from that plan ridden forward (``_ridden_guess``), with a monot
 started small (WARM_OPTIONS). On the Atkinson windy 40 km that is about 30 iterations on
 1001 nodes and 20 on 4001, against 51 on 4001 from the constant-power ride: 40 % less CPU
 (benchmarks/pace_speed.py, docs/pacing.md). The two ends are different local optima of the
-same problem: 3536.548 s against 3536.540 s there.
+same problem: 3536.548 s against 3536.540 s there. Not a gain everywhere: on the rolling
+40 km of benchmarks/pacing_speed.py the fine level takes 29 iterations where a cold single
+solve takes 23 (15 % more CPU, for a plan 0.13 s faster).
 
 Skiba's two branches meet at P = CP with a kink in dW'/dt (slope -1 above, -(W'0 - W')/W'0
 below); a Newton-type solver stalls on such a kink. So power is split into two controls,
