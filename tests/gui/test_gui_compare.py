@@ -24,7 +24,7 @@ from workbench.gui.plot_views import applies
 from workbench.gui.push_view import PushSize, push_arrow
 from workbench.gui.run_record import COLUMNS
 from workbench.gui.sharing import link_query, settings_events, settings_query, share_link
-from workbench.gui.simulation import SELF_STABILITY, STEP_STEER, TIME_TRIAL, Settings, Simulation
+from workbench.gui.simulation import SELF_STABILITY, STEP_STEER, Settings, Simulation
 from workbench.gui.wind_view import wind_readout
 from workbench.model.edits import geometry_of
 from workbench.model.geometry import geometry_from_benchmark
@@ -156,13 +156,13 @@ def test_the_side_view_and_its_caption_follow_the_models_geometry():
 
 
 def test_only_the_plots_that_apply_are_shown(presenter):
-    assert not applies("forces_plot", SELF_STABILITY, True)
-    assert applies("camber_plot", STEP_STEER, False)
-    assert not applies("course_plot", STEP_STEER, True)
-    assert applies("course_plot", TIME_TRIAL, True) and not applies("course_plot", TIME_TRIAL,
-                                                                    False)
+    assert not applies("forces_plot", tyres=False, course=True)
+    assert applies("camber_plot", tyres=True, course=False)
+    assert not applies("course_plot", tyres=True, course=False)
+    assert applies("course_plot", tyres=True, course=True)
     session = presenter.shared
-    wait_for(lambda: session.plot_views.scenario is not None)
+    wait_for(lambda: session.plot_views.shown is not None)
+    assert session.plot_views.shown == (False, False)  # Self-stability rolls, no course
     assert not session.forces_plot.handle.visible and not session.course_plot.handle.visible
     assert session.roll_steer.handle.visible
     session.plot_views.set_fixed_scale(True)

@@ -1,6 +1,7 @@
 """Two bicycles side by side: pin the current design, then change it.
 
-"Pin this design" keeps the design the eigenvalue plot shows now: its eigenvalue curves stay
+"Pin this design" keeps the design the eigenvalue plot shows now (and across a change of
+model on the Model menu, ``workbench.gui.model_menu``): its eigenvalue curves stay
 on that plot (lighter, dashed: ``EigenPlot.set_pinned``), a translucent ghost of its bodies
 stays in the scene in the live bicycle's pose (its roll, steer and heading, placed by the
 pinned design's own linear kinematics: ``workbench.reduced.mode_poses.linear_poses``, so
@@ -36,8 +37,8 @@ POSE_STEP = 1e-4
 """Smallest change of roll, steer or yaw (rad) that moves the ghost (fewer messages)."""
 
 NO_PIN_TEXT = ("**Compare two designs.** Press *Pin this design*, then change the trail, "
-               "head angle or rider mass: the pinned design's eigenvalues stay on the plot "
-               "(dashed) and its ghost in the scene.")
+               "head angle, rider mass or the Model: the pinned design's eigenvalues stay "
+               "on the plot (dashed) and its ghost in the scene.")
 
 
 def _value(x: float | None, digits: int) -> str:
@@ -53,8 +54,11 @@ ROW_LABELS = {"weave_speed": "Weave speed", "capsize_speed": "Capsize speed",
 
 
 def comparison_markdown(comparison: DesignComparison) -> str:
-    """The difference table as markdown: quantity, pinned, current, current - pinned."""
-    lines = ["| | pinned | current | change |", "|---|---|---|---|"]
+    """The difference table as markdown: quantity, pinned, current, current - pinned, under
+    a line naming both bicycles when the model changed (the Model menu)."""
+    lines = [] if comparison.pinned_name == comparison.current_name else [
+        f"pinned **{comparison.pinned_name}**, current **{comparison.current_name}**", ""]
+    lines += ["| | pinned | current | change |", "|---|---|---|---|"]
     for row in comparison.rows:
         digits = 3 if row.unit == "m" else (1 if row.unit == "deg" else 2)
         change = row.difference

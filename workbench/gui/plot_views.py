@@ -1,6 +1,10 @@
 """What the plots show, and only where it applies: a one-line explanation under each plot, a
 fixed-scale option for the roll plot (so a 0.04 deg wobble is not drawn as large as a
-weave), the tyre plots only on the tyre scenarios and the course plot only on the course.
+weave), the tyre plots only where the run rides tyres and the course plot only on the course.
+
+Whether a run rides tyres is read from the run itself (``rides_tyres``: its rig carries a
+tyre contact load), not from the scenario's name, so the user's own scenario on tyres
+(``workbench.serve(scenario)``, "Your scenario") shows its tyre plots as the library's do.
 """
 
 from __future__ import annotations
@@ -10,7 +14,7 @@ from typing import Any
 import viser
 from viser import uplot
 
-from .scenario_menu import TIME_TRIAL, TYRE_SCENARIOS
+from .scenario_menu import TIME_TRIAL
 
 FIXED_ROLL_RANGE_DEG = 10.0
 """The fixed roll-and-steer scale: -10 to +10 deg."""
@@ -29,19 +33,32 @@ EXPLANATIONS = {
 """The line under each of the session's plots (by attribute name)."""
 
 
-def applies(plot_name: str, scenario: str, has_course: bool) -> bool:
-    """Whether a plot shows anything in ``scenario``: tyre plots on the tyre plant only, the
-    course plot only on a time trial with a course."""
+def rides_tyres(simulation: Any) -> bool:
+    """True when the run of a ``gui.simulation.Simulation`` rides tyres (its rig has a tyre
+    contact load, ``workbench.scenario.build``: contact = "tyre"), whatever its scenario is
+    called."""
+    run = simulation.session
+    return run is not None and run.rig.tyres is not None
+
+
+def on_course(simulation: Any) -> bool:
+    """True on a time trial with a course (the course plot's distance axis)."""
+    return simulation.settings.scenario == TIME_TRIAL and simulation.course is not None
+
+
+def applies(plot_name: str, *, tyres: bool, course: bool) -> bool:
+    """Whether a plot shows anything: the tyre plots only on a run on ``tyres``, the course
+    plot only on the ``course``."""
     if plot_name in ("forces_plot", "camber_plot"):
-        return scenario in TYRE_SCENARIOS
+        return tyres
     if plot_name == "course_plot":
-        return scenario == TIME_TRIAL and has_course
+        return course
     return True
 
 
 class PlotViews:
-    """Built inside the Plots tab after the plots; ``frame(scenario, has_course)`` shows and
-    hides them for the scenario."""
+    """Built inside the Plots tab after the plots; ``frame(simulation)`` shows and hides them
+    for the run."""
 
     def __init__(self, gui: viser.GuiApi, plots: dict[str, Any]) -> None:
         self.plots = plots
@@ -56,7 +73,8 @@ class PlotViews:
             after = getattr(plot, "summary", plot.handle)  # below the eigen plot's summary
             self.notes[name] = gui.add_markdown(f"*{EXPLANATIONS[name]}*",
                                                 order=after.order + 0.5)
-        self.scenario: tuple[str, bool] | None = None
+        self.shown: tuple[bool, bool] | None = None
+        """(tyres, course) the plots were last shown for."""
 
     def set_fixed_scale(self, fixed: bool) -> None:
         """Fix the roll plot's y range to +-``FIXED_ROLL_RANGE_DEG`` (or let it rescale).
@@ -66,13 +84,14 @@ class PlotViews:
             if fixed else uplot.Scale(auto=True)
         handle.scales = {"x": uplot.Scale(time=False, auto=True), "y": y}
 
-    def frame(self, scenario: str, has_course: bool) -> None:
-        """Show only the plots that apply (sent only when the scenario changed)."""
-        if self.scenario == (scenario, has_course):
+    def frame(self, simulation: Any) -> None:
+        """Show only the plots that apply to the run (sent only when that changed)."""
+        shown = (rides_tyres(simulation), on_course(simulation))
+        if self.shown == shown:
             return
-        self.scenario = (scenario, has_course)
+        self.shown = shown
         for name, plot in self.plots.items():
-            visible = applies(name, scenario, has_course)
+            visible = applies(name, tyres=shown[0], course=shown[1])
             for handle in (plot.handle, self.notes[name], getattr(plot, "summary", None)):
                 if handle is not None and handle.visible != visible:
                     handle.visible = visible

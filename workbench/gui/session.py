@@ -31,12 +31,13 @@ from .lessons_tab import LessonsTab
 from .loop import LoopStats, SimulationLoop
 from .loop_writer import LoopWriter
 from .mode_animation import ModeAnimation
+from .model_menu import ModelMenu
 from .pacing_panel import PacingControls, WPrimePlot
-from .plot_views import PlotViews
+from .plot_views import PlotViews, rides_tyres
 from .plots import EigenPlot, TimeSeriesPlot
 from .road_view import RoadView
 from .root_locus import RootLocusView
-from .scenario_menu import TIME_TRIAL, TYRE_SCENARIOS
+from .scenario_menu import TIME_TRIAL
 from .scene import Scene
 from .simulation import Simulation
 from .snapshot import Snapshot, format_duration
@@ -101,6 +102,10 @@ class Session:
                                  live_fields=simulation.live_fields, speed_factor=speed_factor,
                                  paused=paused, write=write)
         self.controls.follow.on_update(lambda _: self._set_follow(self.controls.follow.value))
+        self.model_menu = ModelMenu(gui, startup=simulation.base_model, events=self.events,
+                                    show_linear=self.show_linear_model,
+                                    on_error=self._show_error,
+                                    order=self.controls.scenario.order + 0.1)
         self.pacing = PacingControls(gui, self.events, simulation)
         gui.main_panel.dock_right()
         self.scene = Scene(target)
@@ -185,11 +190,11 @@ class Session:
     # -- callbacks from the other threads -------------------------------------------------
     def _model_changed(self, model: Model) -> None:
         """On the simulation thread: a new model (geometry or reset). Recompute eigenvalues
-        off-thread (the tyre plant's too in a tyre scenario) and redraw the bodies at the
-        next publish."""
+        off-thread (the tyre plant's too when the run rides tyres) and redraw the bodies at
+        the next publish."""
         linear = self.linear_model
         self.eigen_worker.submit(linear or model)
-        if linear is None and self.simulation.settings.scenario in TYRE_SCENARIOS:
+        if linear is None and rides_tyres(self.simulation):
             self.tyre_worker.submit(model)
         with self._lock:
             self._pending_model = model
@@ -260,11 +265,11 @@ class Session:
                 self.controls.show_settings(self.simulation.settings,
                                             self.simulation.live_fields)
                 self.pacing.show(self.simulation)
+            self.model_menu.show(self.linear_model or self.simulation.base_model)
             self.scene.update(snapshot)
             self.road_view.frame(self.simulation)
             self.views.frame(snapshot)
-            self.plot_views.frame(self.simulation.settings.scenario,
-                                  self.simulation.course is not None)
+            self.plot_views.frame(self.simulation)
             self.roll_steer.append(snapshot.time, (math.degrees(snapshot.roll),
                                                    math.degrees(snapshot.steer)))
             self.forces_plot.append(snapshot.time, snapshot.lateral_force)
