@@ -105,7 +105,8 @@ def test_the_skate_bicycle_goes_to_the_eigenvalue_plot_only_and_the_page_says_so
     """The two-mass-skate bicycle (Kooijman et al. 2011) has skate wheels the 3D plant cannot
     roll: choosing it leaves the plant's bicycle as it was, shows its eigenvalues (weave
     speed as ``workbench.eigen`` finds it) and says why under the menu; choosing the
-    benchmark again puts the plant's eigenvalues back and hides the note."""
+    benchmark again puts the plant's eigenvalues back and hides the note; lesson c's skate
+    bicycle shows on the menu as if chosen there."""
     session = presenter.shared
     menu = session.model_menu
     wait_for(lambda: session.eigen_result is not None)
@@ -121,6 +122,8 @@ def test_the_skate_bicycle_goes_to_the_eigenvalue_plot_only_and_the_page_says_so
     menu.choose("benchmark")
     wait_for(lambda: session.linear_model is None and not menu.note.visible and
              session.eigen_model is not skate and session.eigen_model is not None)
+    session.lessons.open("c_what_makes_it_stable")  # a lesson's model: the menu follows it
+    wait_for(lambda: menu.menu.value == "two_mass_skate" and menu.note.visible)
 
 
 def test_a_model_file_that_does_not_load_is_one_line_and_nothing_changes(presenter, tmp_path):
