@@ -18,6 +18,7 @@ so the comparison table, the curves and the ghost show the two bicycles side by 
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from pathlib import Path
 
@@ -46,8 +47,11 @@ def is_rider_file(path: Path) -> bool:
     return "rider" in data and "benchmark" not in data and "bodies" not in data
 
 
+@functools.cache
 def shipped_model_names(directory: Path = MODELS_DIR) -> tuple[str, ...]:
-    """The model names in ``directory`` (file stems, sorted), rider files left out."""
+    """The model names in ``directory`` (file stems, sorted), rider files left out; read once
+    per process (a tab's panel is built on viser's event loop, which must not wait on
+    files)."""
     return tuple(path.stem for path in sorted(directory.glob("*.toml"))
                  if not is_rider_file(path))
 
