@@ -21,6 +21,9 @@ CAMERA = {"type": "ViewerCameraMessage", "wxyz": (1.0, 0.0, 0.0, 0.0),
 
 ZSTD_MAGIC = b"\x28\xb5\x2f\xfd"
 
+LOG_TYPES_OVER = 16 * 1024
+"""Messages larger than this (bytes on the wire) are also logged with their message types."""
+
 
 def payload(data: bytes | str) -> bytes:
     """A message's msgpack payload. viser 1.1 frames a compressed message as its inner size
@@ -32,11 +35,26 @@ def payload(data: bytes | str) -> bytes:
     return raw
 
 
+def message_types(data: bytes | str) -> tuple[str, ...]:
+    """The types of the messages in one websocket message, in order (viser sends a window of
+    them: ``{"messages": [...]}`` in the compressed msgpack, any binary arrays after it)."""
+    raw = data if isinstance(data, bytes) else data.encode()
+    if raw[16:20] != ZSTD_MAGIC:
+        return ()
+    inner, compressed = (int.from_bytes(raw[i:i + 8], "little") for i in (0, 8))
+    decoded = msgspec.msgpack.decode(zstandard.ZstdDecompressor().decompress(
+        raw[16:16 + compressed], max_output_size=inner))
+    return tuple(str(m.get("type", "?")) for m in decoded.get("messages", ())
+                 if isinstance(m, dict))
+
+
 class TabClient:
     """One pretend tab on ``url`` (``http://host:port``); ``close()`` disconnects it."""
 
     def __init__(self, url: str) -> None:
         self.sizes: list[tuple[float, int]] = []
+        self.largest: list[tuple[float, int, tuple[str, ...]]] = []
+        """(time, size, message types) of each message larger than ``LOG_TYPES_OVER`` bytes."""
         self.texts: list[bytes] = []
         """Payloads of the messages under 64 KiB on the wire (panel text, decompressed)."""
         self._stop = threading.Event()
@@ -57,6 +75,8 @@ class TabClient:
             self.sizes.append((time.monotonic(), len(data)))
             if len(data) < 65536:
                 self.texts.append(payload(data))
+            if len(data) > LOG_TYPES_OVER:
+                self.largest.append((time.monotonic(), len(data), message_types(data)))
 
     def saw(self, text: str) -> bool:
         """True once a small message holding ``text`` (UTF-8) arrived."""

@@ -141,7 +141,8 @@ class Workbench:
         builds them once the panel and the bicycle are sent), presenter mode's whole."""
         options = self.options
         tab = target if isinstance(target, viser.ClientHandle) else None
-        return Session(target, simulation, write=self.write,
+        return Session(target, simulation,
+                       write=self.write if tab is None else self.write.for_client(tab),
                        publish_rate=options.publish_rate, speed_factor=options.speed_factor,
                        paused=options.paused, load_note=self._load_note,
                        defer_plots=tab is not None,

@@ -80,11 +80,13 @@ class TimeSeriesPlot:
         return tuple(np.ascontiguousarray(table[:, k]) for k in range(table.shape[1]))
 
     def flush(self) -> None:
-        """Send the current window to the page if it changed since the last send."""
+        """Send the current window to the page if it changed since the last send, in single
+        precision (half the bytes of the stream: 29 KiB a frame for the three 10 s plots in
+        double; float32 resolves 0.1 ms at 10 min and 1 mm at 10 km, below a pixel)."""
         if self.dirty:
             self.dirty = False
             self.sends += 1
-            self.handle.data = self.columns()
+            self.handle.data = tuple(column.astype(np.float32) for column in self.columns())
 
 
 def _speed_text(v: float | None) -> str:
