@@ -49,9 +49,10 @@ def message_types(data: bytes | str) -> tuple[str, ...]:
 
 
 class TabClient:
-    """One pretend tab on ``url`` (``http://host:port``); ``close()`` disconnects it."""
+    """One pretend tab on ``url`` (``http://host:port``); ``close()`` disconnects it.
+    ``open_timeout``: seconds the websocket handshake may take."""
 
-    def __init__(self, url: str) -> None:
+    def __init__(self, url: str, *, open_timeout: float = 10.0) -> None:
         self.sizes: list[tuple[float, int]] = []
         self.largest: list[tuple[float, int, tuple[str, ...]]] = []
         """(time, size, message types) of each message larger than ``LOG_TYPES_OVER`` bytes."""
@@ -59,7 +60,8 @@ class TabClient:
         """Payloads of the messages under 64 KiB on the wire (panel text, decompressed)."""
         self._stop = threading.Event()
         self._socket = connect(url.replace("http://", "ws://"),
-                               subprotocols=[f"viser-v{viser.__version__}"], max_size=None)
+                               subprotocols=[f"viser-v{viser.__version__}"], max_size=None,
+                               open_timeout=open_timeout)
         self._socket.send(msgspec.msgpack.encode(CAMERA))
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()

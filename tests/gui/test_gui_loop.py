@@ -148,3 +148,35 @@ def test_a_slow_simulation_is_reanchored_instead_of_running_behind():
     loop, frames, errors = run_loop(simulation, 1.2)
     assert 0.1 < loop.stats().simulation_rate < 0.3
     assert len(frames) >= 20
+
+
+def test_run_totals_count_the_whole_run_and_only_the_running_time():
+    """Issue 13's soak reports each session's real-time factor over the whole run: a
+    simulation at a fifth of real time has a factor of about 0.2 (and 0.2 of what was asked)
+    over 1.2 s, across a reset that sets its clock back; half a second paused adds no
+    running wall time."""
+    class Slow(CountingSimulation):
+        def apply(self, event: object) -> None:
+            if isinstance(event, Reset):
+                self.time = 0.0
+            super().apply(event)
+
+        def step(self, n: int) -> None:
+            time.sleep(n * self.dt * 5)
+            super().step(n)
+
+    simulation = Slow()
+    events = EventQueue()
+    loop = SimulationLoop(simulation, events, publish=lambda s, stats: None)
+    loop.start()
+    time.sleep(0.6)
+    events.post(Reset())
+    time.sleep(0.6)
+    events.post(SetPaused(True))
+    time.sleep(0.5)
+    loop.stop()
+    totals = loop.totals()
+    assert 0.1 < totals.real_time_factor < 0.3
+    assert 0.1 < totals.share_of_asked < 0.3
+    assert totals.running_wall == pytest.approx(1.2, abs=0.15)
+    assert totals.simulated > simulation.time + 0.05  # the time stepped before the reset counts

@@ -7,12 +7,15 @@ posted from a thread exactly as viser's callback threads post them. Run on deman
 
 from __future__ import annotations
 
+import asyncio
 import os
 import random
 import socket
 import time
+from collections import Counter
 
 import pytest
+from tab_client import TabClient
 
 from workbench.gui.events import Push, Reset, SetPaused, SetSpeedFactor, SetValue
 from workbench.gui.simulation import LIMITS, SCENARIOS
@@ -56,7 +59,69 @@ def random_event(rng: random.Random):
 
 SESSIONS = int(os.environ.get("SOAK_SESSIONS", "4"))
 FRAME_LIMIT = 50 * 1024
-"""Largest message a running tab may receive after its first seconds (the scene itself)."""
+"""Largest message a running tab may receive once its page is built (the stream)."""
+
+SETTLE = 5.0
+"""Seconds after a tab's session finished building its page (``Session.build_plots``) from
+which its messages count as the stream: the page's own parts (plots, hidden tabs, the 38 KiB
+course mesh) go out while it is built, and under load (~19 on 2 cores) later than 5 s after
+the tab opened."""
+
+OPEN_TIMEOUT = 60.0
+"""Seconds a new tab's websocket handshake may take: the soak measures the event loop's
+longest stall (``LoopStalls``) and fails if it reaches this."""
+
+
+class LoopStalls:
+    """The longest delay of a 50 ms heartbeat on the server's event loop (a stall: the loop
+    busy, or the interpreter lock held elsewhere), and when the stalls over 1 s happened."""
+
+    BEAT = 0.05
+
+    def __init__(self, event_loop: asyncio.AbstractEventLoop) -> None:
+        self.longest = 0.0
+        self.over_1s: list[tuple[float, float]] = []
+        self._future = asyncio.run_coroutine_threadsafe(self._beat(), event_loop)
+
+    async def _beat(self) -> None:
+        while True:
+            before = time.monotonic()
+            await asyncio.sleep(self.BEAT)
+            stall = time.monotonic() - before - self.BEAT
+            self.longest = max(self.longest, stall)
+            if stall > 1.0:
+                self.over_1s.append((before, stall))
+
+    def stop(self) -> None:
+        self._future.cancel()
+
+
+def wait_until(condition, what: str) -> None:
+    deadline = time.monotonic() + OPEN_TIMEOUT
+    while not condition():
+        assert time.monotonic() < deadline, f"{what} within {OPEN_TIMEOUT:.0f} s"
+        time.sleep(0.05)
+
+
+def open_tab(bench, tabs: list, client_of: dict) -> None:
+    """Open a tab and learn its client id (the id its session is reserved under); a tab the
+    server refused (full) fails the soak."""
+    before = set(bench.sessions.sessions) | set(bench.sessions.refused)
+    tab = TabClient(bench.url, open_timeout=OPEN_TIMEOUT)
+    tabs.append(tab)
+    wait_until(lambda: set(bench.sessions.sessions) | set(bench.sessions.refused) != before,
+               "the server took the new tab")
+    refused = set(bench.sessions.refused) - before
+    assert not refused, "the server was full for a tab opened after another was closed"
+    client_of[id(tab)] = (set(bench.sessions.sessions) - before).pop()
+
+
+def close_tab(bench, tab: TabClient, client_of: dict) -> None:
+    """Close a tab and wait until the server has released its session (a visitor who
+    arrives before that finds the server full, as a real one would)."""
+    tab.close()
+    client = client_of[id(tab)]
+    wait_until(lambda: client not in bench.sessions.sessions, "a closed tab's session freed")
 
 
 def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
@@ -64,39 +129,44 @@ def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
     driven by random slider moves, pushes, pauses, resets and scenario changes (falls come
     by themselves), and now and then a tab closed and a new one opened. Passes with no
     traceback in the log, no unexpected error, resident memory growth under 50 MB after
-    the warm-up, every message after a tab's first 5 s under 50 KiB, every session still
-    publishing; prints each session's real-time factor."""
-    from tab_client import TabClient
-
+    the warm-up, every message from ``SETTLE`` s after a tab's page was built under 50 KiB,
+    every session still publishing, the event loop never stalled for ``OPEN_TIMEOUT``;
+    prints each session's real-time factor over its whole life (``RunTotals``), the largest
+    stream message with its message types, and the event loop's longest stall."""
     from workbench.gui.app import Workbench, WorkbenchOptions
 
     bench = Workbench(WorkbenchOptions(port=free_port(), max_sessions=SESSIONS)).start()
+    stalls = LoopStalls(bench.server.get_event_loop())
     rng = random.Random(7)
-    tabs = [TabClient(bench.url) for _ in range(SESSIONS)]
-    opened = {id(tab): time.monotonic() for tab in tabs}
+    tabs: list[TabClient] = []
+    client_of: dict[int, int] = {}  # id(tab) -> client id
+    built_at: dict[int, float] = {}  # client id -> when the soak saw its page built
+    totals: dict[int, object] = {}  # client id -> its loop's latest RunTotals
     unexpected: list[str] = []
-    largest = 0
-    rates: list[float] = []
+    everyone: list[TabClient] = []
     try:
+        for _ in range(SESSIONS):
+            open_tab(bench, tabs, client_of)
         start = time.monotonic()
         baseline = None
         while time.monotonic() - start < SOAK_SECONDS:
-            sessions = [s for s in list(bench.sessions.sessions.values()) if s is not None]
+            live = dict(bench.sessions.sessions)
+            for client, session in live.items():
+                if session is not None:
+                    built_at.setdefault(client, time.monotonic())
+                    totals[client] = session.loop.totals()
+            sessions = [s for s in live.values() if s is not None]
             if sessions:
                 rng.choice(sessions).events.post(random_event(rng))
             if rng.random() < 0.01:  # a tab closes, a new visitor arrives
                 gone = tabs.pop(rng.randrange(len(tabs)))
-                gone.close()
-                tab = TabClient(bench.url)
-                tabs.append(tab)
-                opened[id(tab)] = time.monotonic()
+                close_tab(bench, gone, client_of)
+                everyone.append(gone)
+                open_tab(bench, tabs, client_of)
             time.sleep(rng.uniform(0.02, 0.3))
             now = time.monotonic()
             if baseline is None and now - start > WARM_UP:
                 baseline = resident_mb()
-        for tab in tabs:
-            settled = opened[id(tab)] + 5.0
-            largest = max([largest, *(size for when, size in tab.sizes if when > settled)])
         for session in [s for s in bench.sessions.sessions.values() if s is not None]:
             unexpected += [e for e in session.errors if not e.startswith("field ")
                            and "must be" not in e and "next Reset" not in e]
@@ -107,18 +177,37 @@ def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
                 session.events.post(event)
         growth = resident_mb() - (baseline or resident_mb())
         time.sleep(4.0)
-        sessions = [s for s in bench.sessions.sessions.values() if s is not None]
-        rates = [s.loop.stats().simulation_rate for s in sessions]
-        assert all(s.loop.alive for s in sessions) and len(sessions) == SESSIONS
+        sessions = {c: s for c, s in bench.sessions.sessions.items() if s is not None}
+        totals.update({c: s.loop.totals() for c, s in sessions.items()})
+        assert all(s.loop.alive for s in sessions.values()) and len(sessions) == SESSIONS
     finally:
+        stalls.stop()
         for tab in tabs:
             tab.close()
         bench.stop()
+    everyone += tabs
+    stream = [(size, when, types) for tab in everyone if client_of.get(id(tab)) in built_at
+              for when, size, types in tab.largest
+              if when > built_at[client_of[id(tab)]] + SETTLE]
+    stream += [(size, when, ()) for tab in everyone if client_of.get(id(tab)) in built_at
+               for when, size in tab.sizes if when > built_at[client_of[id(tab)]] + SETTLE]
+    largest, _, types = max(stream, default=(0, 0.0, ()), key=lambda item: item[0])
     log = capfd.readouterr()
-    print(f"soak {SOAK_SECONDS:.0f} s, {SESSIONS} sessions: memory growth {growth:.1f} MB, "
-          f"largest message {largest / 1024:.1f} KiB, real-time factor per session "
-          f"{' '.join(f'{r:.2f}' for r in rates)}")
+    print(f"\nsoak {SOAK_SECONDS:.0f} s, {SESSIONS} sessions at a time, {len(totals)} in all, "
+          f"load average {os.getloadavg()[0]:.1f}: memory growth {growth:.1f} MB, largest "
+          f"stream message {largest / 1024:.1f} KiB "
+          f"({', '.join(f'{n} {t}' for t, n in Counter(types).most_common(4))}), "
+          f"event loop's longest stall {stalls.longest:.2f} s "
+          f"({len(stalls.over_1s)} over 1 s)")
+    print("stalls over 1 s (s after the soak's start, length): " + " ".join(
+        f"{when - start:.0f}:{stall:.1f}" for when, stall in stalls.over_1s))
+    print("real-time factor per session (simulated s / running wall s; share of the "
+          "speed asked; running wall s):")
+    for client, total in totals.items():
+        print(f"  session {client}: {total.real_time_factor:.2f} ({total.share_of_asked:.2f} "
+              f"of asked) over {total.running_wall:.0f} s")
     assert "Traceback" not in log.err + log.out
     assert unexpected == []
     assert growth < 50.0, f"resident memory grew by {growth:.1f} MB"
     assert largest < FRAME_LIMIT
+    assert stalls.longest < OPEN_TIMEOUT

@@ -66,6 +66,27 @@ class LoopStats:
     paused: bool
 
 
+@dataclass(frozen=True)
+class RunTotals:
+    """What the loop achieved since it started: simulated seconds stepped (summed across
+    resets), wall seconds it spent running (not paused, not fallen or finished), and the
+    simulated seconds asked for in those (wall time times the speed factor then)."""
+
+    simulated: float
+    running_wall: float
+    asked: float
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per running wall second (0 before it ran)."""
+        return self.simulated / self.running_wall if self.running_wall > 0.0 else 0.0
+
+    @property
+    def share_of_asked(self) -> float:
+        """Simulated seconds per simulated second asked for (1: it kept up; 0 before it ran)."""
+        return self.simulated / self.asked if self.asked > 0.0 else 0.0
+
+
 class SimulationLoop:
     """Runs ``simulation`` on its own thread (see the module docstring).
 
@@ -95,6 +116,8 @@ class SimulationLoop:
         self._last_publish = -math.inf
         self._published_time = math.nan
         self.frames_published = 0
+        self._last_pass: float | None = None
+        self._simulated = self._running_wall = self._asked = 0.0
 
     # -- thread control -------------------------------------------------------------------
     def start(self) -> None:
@@ -145,9 +168,14 @@ class SimulationLoop:
     def advance(self, now: float, budget_end: float) -> None:
         """Step while simulated time lags the paced target, until ``budget_end``."""
         simulation = self.simulation
+        wall = 0.0 if self._last_pass is None else now - self._last_pass
+        self._last_pass = now
         if self.paused or not simulation.running:
             self._reanchor(now)
             return
+        self._running_wall += wall
+        self._asked += wall * self.speed_factor
+        started = simulation.time
         target = self._anchor_sim + (now - self._anchor_wall) * self.speed_factor
         chunk = max(1, int(round(0.002 / simulation.dt)))
         while simulation.running and simulation.time + 0.5 * simulation.dt < target:
@@ -155,6 +183,7 @@ class SimulationLoop:
             simulation.step(max(1, min(chunk, remaining)))
             if time.perf_counter() >= budget_end:
                 break
+        self._simulated += max(0.0, simulation.time - started)
         lag = (target - simulation.time) / self.speed_factor
         if lag > MAX_LAG:
             self._reanchor(time.perf_counter())
@@ -179,6 +208,11 @@ class SimulationLoop:
                                   / (marks[-1][0] - marks[0][0]))
         return LoopStats(simulation_rate=simulation_rate, frame_rate=frame_rate,
                          speed_factor=self.speed_factor, paused=self.paused)
+
+    def totals(self) -> RunTotals:
+        """Simulated and running wall seconds since the loop started (see ``RunTotals``)."""
+        return RunTotals(simulated=self._simulated, running_wall=self._running_wall,
+                         asked=self._asked)
 
     def _worth_publishing(self, now: float) -> bool:
         """True while running, and for a still simulation when an event was applied, its
