@@ -35,17 +35,38 @@ def payload(data: bytes | str) -> bytes:
     return raw
 
 
-def message_types(data: bytes | str) -> tuple[str, ...]:
-    """The types of the messages in one websocket message, in order (viser sends a window of
-    them: ``{"messages": [...]}`` in the compressed msgpack, any binary arrays after it)."""
+def _binary_indices(value) -> list[int]:
+    """The binary-buffer indices a serialised message refers to (viser's placeholders)."""
+    if isinstance(value, dict):
+        if "__binary_index" in value:
+            return [int(value["__binary_index"])]
+        return [i for v in value.values() for i in _binary_indices(v)]
+    if isinstance(value, (list, tuple)):
+        return [i for v in value for i in _binary_indices(v)]
+    return []
+
+
+def message_parts(data: bytes | str) -> tuple[tuple[str, int], ...]:
+    """The messages in one websocket message, in order, as (type, bytes): viser sends a window
+    of them (``{"messages": [...], "binaryBufferLengths": [...]}`` in the compressed msgpack,
+    the binary arrays after it); a message's bytes are its msgpack (uncompressed) and its
+    arrays. A GUI update's type names the fields it sets (``GuiUpdateMessage:data``)."""
     raw = data if isinstance(data, bytes) else data.encode()
     if raw[16:20] != ZSTD_MAGIC:
         return ()
     inner, compressed = (int.from_bytes(raw[i:i + 8], "little") for i in (0, 8))
     decoded = msgspec.msgpack.decode(zstandard.ZstdDecompressor().decompress(
         raw[16:16 + compressed], max_output_size=inner))
-    return tuple(str(m.get("type", "?")) for m in decoded.get("messages", ())
-                 if isinstance(m, dict))
+    lengths = decoded.get("binaryBufferLengths", ())
+    parts = []
+    for message in decoded.get("messages", ()):
+        kind = str(message.get("type", "?"))
+        if isinstance(message.get("updates"), dict):
+            kind += ":" + ",".join(message["updates"])
+        size = len(msgspec.msgpack.encode(message)) + sum(
+            lengths[i] for i in _binary_indices(message) if i < len(lengths))
+        parts.append((kind, size))
+    return tuple(parts)
 
 
 class TabClient:
@@ -54,8 +75,8 @@ class TabClient:
 
     def __init__(self, url: str, *, open_timeout: float = 10.0) -> None:
         self.sizes: list[tuple[float, int]] = []
-        self.largest: list[tuple[float, int, tuple[str, ...]]] = []
-        """(time, size, message types) of each message larger than ``LOG_TYPES_OVER`` bytes."""
+        self.largest: list[tuple[float, int, tuple[tuple[str, int], ...]]] = []
+        """(time, size, ``message_parts``) of each message over ``LOG_TYPES_OVER`` bytes."""
         self.texts: list[bytes] = []
         """Payloads of the messages under 64 KiB on the wire (panel text, decompressed)."""
         self._stop = threading.Event()
@@ -78,7 +99,7 @@ class TabClient:
             if len(data) < 65536:
                 self.texts.append(payload(data))
             if len(data) > LOG_TYPES_OVER:
-                self.largest.append((time.monotonic(), len(data), message_types(data)))
+                self.largest.append((time.monotonic(), len(data), message_parts(data)))
 
     def saw(self, text: str) -> bool:
         """True once a small message holding ``text`` (UTF-8) arrived."""

@@ -12,7 +12,6 @@ import os
 import random
 import socket
 import time
-from collections import Counter
 
 import pytest
 from tab_client import TabClient
@@ -167,6 +166,8 @@ def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
             now = time.monotonic()
             if baseline is None and now - start > WARM_UP:
                 baseline = resident_mb()
+        wait_until(lambda: all(dict(bench.sessions.sessions).values()),
+                   "the last tab's page built")
         for session in [s for s in bench.sessions.sessions.values() if s is not None]:
             unexpected += [e for e in session.errors if not e.startswith("field ")
                            and "must be" not in e and "next Reset" not in e]
@@ -179,7 +180,7 @@ def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
         time.sleep(4.0)
         sessions = {c: s for c, s in bench.sessions.sessions.items() if s is not None}
         totals.update({c: s.loop.totals() for c, s in sessions.items()})
-        assert all(s.loop.alive for s in sessions.values()) and len(sessions) == SESSIONS
+        alive = [s.loop.alive for s in sessions.values()]
     finally:
         stalls.stop()
         for tab in tabs:
@@ -191,12 +192,13 @@ def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
               if when > built_at[client_of[id(tab)]] + SETTLE]
     stream += [(size, when, ()) for tab in everyone if client_of.get(id(tab)) in built_at
                for when, size in tab.sizes if when > built_at[client_of[id(tab)]] + SETTLE]
-    largest, _, types = max(stream, default=(0, 0.0, ()), key=lambda item: item[0])
+    largest, _, parts = max(stream, default=(0, 0.0, ()), key=lambda item: item[0])
+    biggest = sorted(parts, key=lambda part: -part[1])[:4]
     log = capfd.readouterr()
     print(f"\nsoak {SOAK_SECONDS:.0f} s, {SESSIONS} sessions at a time, {len(totals)} in all, "
           f"load average {os.getloadavg()[0]:.1f}: memory growth {growth:.1f} MB, largest "
           f"stream message {largest / 1024:.1f} KiB "
-          f"({', '.join(f'{n} {t}' for t, n in Counter(types).most_common(4))}), "
+          f"({len(parts)} messages, the largest {', '.join(f'{k} {b} B' for k, b in biggest)}), "
           f"event loop's longest stall {stalls.longest:.2f} s "
           f"({len(stalls.over_1s)} over 1 s)")
     print("stalls over 1 s (s after the soak's start, length): " + " ".join(
@@ -206,6 +208,7 @@ def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
     for client, total in totals.items():
         print(f"  session {client}: {total.real_time_factor:.2f} ({total.share_of_asked:.2f} "
               f"of asked) over {total.running_wall:.0f} s")
+    assert all(alive) and len(alive) == SESSIONS
     assert "Traceback" not in log.err + log.out
     assert unexpected == []
     assert growth < 50.0, f"resident memory grew by {growth:.1f} MB"

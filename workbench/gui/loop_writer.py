@@ -40,7 +40,7 @@ class LoopWriter:
         self.client_id = client_id
         self.dropped = 0
 
-    def for_client(self, client: viser.ClientHandle) -> "LoopWriter":
+    def for_client(self, client: viser.ClientHandle) -> LoopWriter:
         """A writer for one tab: the same event loop and timeout, and a write made after
         ``client`` disconnected is dropped (on the loop, where viser removes the client)."""
         return LoopWriter(self._server, timeout=self.timeout, client_id=client.client_id)

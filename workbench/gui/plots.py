@@ -231,7 +231,8 @@ class EigenPlot:
             self.flush()
 
     def flush(self) -> None:
-        """Send the data and the summary line to the page."""
+        """Send the data (in single precision, as ``TimeSeriesPlot.flush``) and the summary
+        line to the page."""
         self.last_sent = self.columns()
         self.summary.content = eigen_summary(self.result)
-        self.handle.data = self.last_sent
+        self.handle.data = tuple(column.astype(np.float32) for column in self.last_sent)
