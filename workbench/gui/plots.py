@@ -80,11 +80,13 @@ class TimeSeriesPlot:
         return tuple(np.ascontiguousarray(table[:, k]) for k in range(table.shape[1]))
 
     def flush(self) -> None:
-        """Send the current window to the page if it changed since the last send."""
+        """Send the current window to the page if it changed since the last send, in single
+        precision (half the bytes of the stream: 29 KiB a frame for the three 10 s plots in
+        double; float32 resolves 0.1 ms at 10 min and 1 mm at 10 km, below a pixel)."""
         if self.dirty:
             self.dirty = False
             self.sends += 1
-            self.handle.data = self.columns()
+            self.handle.data = tuple(column.astype(np.float32) for column in self.columns())
 
 
 def _speed_text(v: float | None) -> str:
@@ -229,7 +231,8 @@ class EigenPlot:
             self.flush()
 
     def flush(self) -> None:
-        """Send the data and the summary line to the page."""
+        """Send the data (in single precision, as ``TimeSeriesPlot.flush``) and the summary
+        line to the page."""
         self.last_sent = self.columns()
         self.summary.content = eigen_summary(self.result)
-        self.handle.data = self.last_sent
+        self.handle.data = tuple(column.astype(np.float32) for column in self.last_sent)
