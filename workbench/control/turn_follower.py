@@ -151,6 +151,9 @@ class TurnFollower:
         self.last = None
         self._blends: dict[tuple[int, ...], tuple[NDArray[np.float64], list[float],
                                                   list[TurnDesign]]] = {}
+        self._brackets: dict[tuple[Any, ...], tuple[list[tuple[int, int]],
+                                                    NDArray[np.float64], list[float],
+                                                    list[float]]] = {}
         self._speed_nodes = tuple(self.speeds.tolist())
         self._acceleration_nodes = tuple(self.accelerations.tolist())
         self._q = self._state_weights()
@@ -282,6 +285,51 @@ class TurnFollower:
             entry = self._blends[key] = (stack, constants, designs)
         return entry[0], entry[1]
 
+    def _scheduled_blend(self, speed: float, curvature: float
+                         ) -> tuple[list[float], NDArray[np.float64], list[float], list[float]]:
+        """``scheduled`` and ``_blend`` of (``speed``, ``curvature``) as (weights, stack,
+        constants, the designs' trim rolls), with the designs of each bracket looked up once
+        (kept per bracket and per which of its corners carry weight: only the weights change
+        from step to step); the weights are ``scheduled``'s, operation for operation."""
+        i0, i1, wi = self._bracket(self._speed_nodes, speed)
+        j0, j1, wj = self._bracket(self._acceleration_nodes,
+                                   speed**2 * curvature / self.gravity)
+        key = (i0, i1, j0, j1, wi == 0.0, wi == 1.0, wj == 0.0, wj == 1.0)
+        entry = self._brackets.get(key)
+        if entry is None:
+            parts = self.scheduled(speed, curvature)
+            designs = [design for _, design in parts]
+            corners = [(a, b) for a in (0, 1) for b in (0, 1)
+                       if self._corner_design(key, a, b) is not None]
+            stack, constants = self._blend(parts)
+            entry = (corners, stack, constants, [design.turn.roll for design in designs])
+            if [id(self._corner_design(key, a, b)) for a, b in corners] != [
+                    id(design) for design in designs]:
+                # Beyond the designable turns (``scheduled``'s fallback): not kept.
+                return [weight for weight, _ in parts], stack, constants, entry[3]
+            self._brackets[key] = entry
+        corners, stack, constants, rolls = entry
+        weights_i, weights_j = (1.0 - wi, wi), (1.0 - wj, wj)
+        raw = [weights_i[a] * weights_j[b] for a, b in corners]
+        if 0.0 in raw:
+            # A product of two weights underflowed: ``scheduled`` leaves that design out.
+            parts = self.scheduled(speed, curvature)
+            stack, constants = self._blend(parts)
+            return ([weight for weight, _ in parts], stack, constants,
+                    [design.turn.roll for _, design in parts])
+        total = sum(raw)
+        return [weight / total for weight in raw], stack, constants, rolls
+
+    def _corner_design(self, key: tuple[Any, ...], a: int, b: int) -> TurnDesign | None:
+        """The design at corner (a, b) of bracket ``key`` if it carries weight (the
+        selection of ``scheduled``), else None."""
+        i0, i1, j0, j1, wi_zero, wi_one, wj_zero, wj_one = key
+        weight_i_zero = wi_one if a == 0 else wi_zero
+        weight_j_zero = wj_one if b == 0 else wj_zero
+        if weight_i_zero or weight_j_zero:
+            return None
+        return self.design((i0, i1)[a], (j0, j1)[b])
+
     def apply(self, plant: Any) -> None:
         """Apply the steer torque for the coming step from the plant's state and the path.
 
@@ -290,7 +338,7 @@ class TurnFollower:
         with the designs stacked (``_blend``) and the previewed curvature and products in one
         compiled call (``turn_blend``): the same sum regrouped, so the torque moves by
         rounding only (about 1e-15 relative)."""
-        x, y = np.asarray(plant.position, dtype=float).tolist()[:2]
+        x, y, _ = plant.ground_point()
         point = self.track.project(x, y)
         self.last = point
         self.integral = min(max(self.integral + point.lateral_offset * plant.dt,
@@ -302,15 +350,16 @@ class TurnFollower:
             lags += [state.slip_force, state.slip_aligning_moment]
         road = plant.road
         slope_x, slope_y = road.slope(x, y)
-        yaw = plant.yaw
-        skeleton = plant.skeleton
+        if slope_x == 0.0 and slope_y == 0.0:
+            grade = 0.0  # level here: the heading does not matter (no DART read for it)
+        else:
+            yaw = plant.yaw
+            grade = slope_x * math.cos(yaw) + slope_y * math.sin(yaw)
         reduced, yaw = self.linearisation.reduced_state(
-            skeleton.getPositions(), skeleton.getVelocities(), lags, plant.dof,
-            ground_height=road.height(x, y),
-            road_grade=slope_x * math.cos(yaw) + slope_y * math.sin(yaw))
+            plant.positions(), plant.velocities(), lags, plant.dof,
+            ground_height=road.height(x, y), road_grade=grade)
         speed = plant.speed
-        parts = self.scheduled(speed, point.curvature)
-        stack, constants = self._blend(parts)
+        weights, stack, constants, rolls = self._scheduled_blend(speed, point.curvature)
         track = self.track
         responses = blend_responses(
             stack, reduced, wrap_angle(yaw - point.heading), point.lateral_offset,
@@ -318,9 +367,9 @@ class TurnFollower:
             track.curvature).tolist()
         torque = 0.0
         roll_reference = 0.0
-        for (weight, design), constant, response in zip(parts, constants, responses):
+        for weight, constant, response, roll in zip(weights, constants, responses, rolls):
             torque += weight * (constant - response)
-            roll_reference += weight * design.turn.roll
+            roll_reference += weight * roll
         self.balance.roll_reference = roll_reference
         self.balance.last_torque = torque
         plant.apply_joint_torque("steer", torque)

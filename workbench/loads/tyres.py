@@ -172,13 +172,13 @@ class TyreContactLoad:
         spin_mass = self._spin_masses(plant)
         static_load = self.static_loads(plant)
         radii = plant.wheel_radius
-        for contact in plant.wheel_contacts():
+        for contact in plant.wheel_contact_values():
             wheel = contact.wheel
             radius = radii[wheel]
-            vx, vy, vz = contact.contact_velocity.tolist()
-            f0, f1, f2 = contact.forward.tolist()
-            l0, l1, l2 = contact.lateral.tolist()
-            n0, n1, n2 = contact.normal.tolist()
+            vx, vy, vz = contact.contact_velocity
+            f0, f1, f2 = contact.forward
+            l0, l1, l2 = contact.lateral
+            n0, n1, n2 = contact.normal
             slip_forward = vx * f0 + vy * f1 + vz * f2
             travel = contact.spin_rate * radius + slip_forward
             v_lateral = vx * l0 + vy * l1 + vz * l2
@@ -202,13 +202,13 @@ class TyreContactLoad:
             force = (fx * f0 + fy * l0 + fz * n0, fx * f1 + fy * l1 + fz * n1,
                      fx * f2 + fy * l2 + fz * n2)
             offset = (a_f * f0 + a_l * l0, a_f * f1 + a_l * l1, a_f * f2 + a_l * l2)
-            c0, c1, c2 = contact.point.tolist()
+            c0, c1, c2 = contact.point
             point = [c0 + offset[0], c1 + offset[1], c2 + offset[2]]
             # Aligning moment M_z n as a torque (the couple of two forces +-c, arm f apart,
             # c = (M_z / arm) l, that the load applied before: arm f x c = M_z n).
             mz = forces.aligning_moment
             plant.apply_body_wrench(contact.body, force, point, (mz * n0, mz * n1, mz * n2))
-            omega = contact.angular_velocity.tolist()
+            omega = contact.angular_velocity
             rolling = _dot(force, _cross(omega, offset))
             slip = (force[0] * vx + force[1] * vy + force[2] * vz) - fz * normal_velocity
             vertical = fz * normal_velocity

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -48,6 +49,33 @@ class WheelContact:
     penetration: float
     body: str
     angular_velocity: NDArray[np.float64]
+
+
+class ContactValues(NamedTuple):
+    """A ``WheelContact``'s values as Python floats (3-vectors as tuples), for the per-step
+    readers (the tyre load, the status check), which pay numpy's per-call cost on 3-element
+    arrays otherwise; ``BicyclePlant.wheel_contact_values`` caches them per state."""
+
+    wheel: str
+    point: tuple[float, float, float]
+    normal: tuple[float, float, float]
+    forward: tuple[float, float, float]
+    lateral: tuple[float, float, float]
+    contact_velocity: tuple[float, float, float]
+    spin_rate: float
+    camber: float
+    penetration: float
+    body: str
+    angular_velocity: tuple[float, float, float]
+
+    def record(self) -> WheelContact:
+        """The same values as a ``WheelContact`` (3-vectors as arrays)."""
+        return WheelContact(
+            wheel=self.wheel, point=np.array(self.point), normal=np.array(self.normal),
+            forward=np.array(self.forward), lateral=np.array(self.lateral),
+            contact_velocity=np.array(self.contact_velocity), spin_rate=self.spin_rate,
+            camber=self.camber, penetration=self.penetration, body=self.body,
+            angular_velocity=np.array(self.angular_velocity))
 
 
 def cross(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:

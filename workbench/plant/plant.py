@@ -177,6 +177,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self._world = dart.dynamics.Frame.World()
         self._pose_version = -1
         self._contacts_cache: tuple[int, list[Any]] = (-1, [])
+        self._values_cache: tuple[int, list[Any]] = (-1, [])
         self.reset(speed=0.0)
 
     # ------------------------------------------------------------------ set-up
@@ -341,10 +342,11 @@ class BicyclePlant(PlantForces, PlantReadouts):
                 self._diverge(f"a wheel contact drifted by {drift:.3g} m at "
                               f"t = {self.time:.4f} s")
             return
-        for contact in self.wheel_contacts():
-            if self.contact == "rolling":
-                drift = max(abs(contact.penetration),
-                            float(np.max(np.abs(contact.contact_velocity))))
+        rolling = self.contact == "rolling"
+        for contact in self.wheel_contact_values():
+            if rolling:
+                vx, vy, vz = contact.contact_velocity
+                drift = max(abs(contact.penetration), abs(vx), abs(vy), abs(vz))
                 if drift > DRIFT_LIMIT:
                     self._diverge(f"{contact.wheel} wheel contact drifted by {drift:.3g} "
                                   f"at t = {self.time:.4f} s")
@@ -356,7 +358,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
 
     def _sin_roll(self) -> float:
         """sin(roll) from the positions alone (cheaper than DART's transform)."""
-        x, y, z = self.skeleton.getPositions()[0:3].tolist()
+        x, y, z = self.positions()[0:3].tolist()
         return rotation_vector_sin_roll(x, y, z)
 
     def step(self, n: int = 1) -> None:

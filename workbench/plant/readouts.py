@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from .body_forces import body_twist, three_floats
-from .contact import CONTACT_ITERATIONS, WheelContact
+from .contact import CONTACT_ITERATIONS, ContactValues, WheelContact
 from .initial_state import heading_vector
 from .road_surface import FlatRoad
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
@@ -55,6 +55,7 @@ class PlantReadouts:
     _node_dofs: dict[str, NDArray[np.int64]]
     _world: Any
     _contacts_cache: tuple[int, list[WheelContact]]
+    _values_cache: tuple[int, list[ContactValues]]
     _crank_angle: float
     _wrenches: "PendingWrenches"
 
@@ -119,6 +120,15 @@ class PlantReadouts:
         if qd is None:
             qd = cache["velocities"] = self.skeleton.getVelocities()
         return qd
+
+    def positions(self) -> NDArray[np.float64]:
+        """The skeleton's generalised positions q (DART's order), read once a state (the
+        array is shared: do not modify it)."""
+        cache = self._step_cache()
+        q = cache.get("positions")
+        if q is None:
+            q = cache["positions"] = self.skeleton.getPositions()
+        return q
 
     def point_velocity(self, body_name: str, point_world: ArrayLike
                        ) -> tuple[float, float, float]:
@@ -240,7 +250,7 @@ class PlantReadouts:
     @property
     def steer_rate(self) -> float:
         """Steer rate (rad/s)."""
-        return float(self.skeleton.getVelocity(self.dof["steer"]))
+        return float(self.velocities()[self.dof["steer"]])
 
     @property
     def speed(self) -> float:
@@ -248,7 +258,7 @@ class PlantReadouts:
         cache = self._step_cache()
         speed = cache.get("speed")
         if speed is None:
-            speed = float(self.skeleton.getVelocities()[3:6]
+            speed = float(self.velocities()[3:6]
                           @ heading_vector(self._pose("rear_frame")))
             cache["speed"] = speed
         return speed
@@ -260,25 +270,35 @@ class PlantReadouts:
         cache = self._step_cache()
         point = cache.get("position")
         if point is None:
-            point = cache["position"] = np.array(self._rim_contact("rear")[0])
+            point = cache["position"] = np.array(self.ground_point())
         return point.copy()
+
+    def ground_point(self, wheel: str = "rear") -> tuple[float, float, float]:
+        """A wheel's contact point (x, y, z) in world axes (m) as floats, cached for the
+        current state (``position`` is the rear one as an array)."""
+        cache = self._step_cache()
+        key = ("ground_point", wheel)
+        point = cache.get(key)
+        if point is None:
+            point = cache[key] = self._rim_contact(wheel)[0]
+        return point
 
     @property
     def rear_wheel_rate(self) -> float:
         """Rear wheel spin rate relative to the rear frame (rad/s, positive forward)."""
-        return float(self.skeleton.getVelocity(self.dof["rear_hub"]))
+        return float(self.velocities()[self.dof["rear_hub"]])
 
     @property
     def front_wheel_rate(self) -> float:
         """Front wheel spin rate relative to the front frame (rad/s, positive forward)."""
-        return float(self.skeleton.getVelocity(self.dof["front_hub"]))
+        return float(self.velocities()[self.dof["front_hub"]])
 
     @property
     def crank_rate(self) -> float:
         """Crank spindle rate relative to the frame (rad/s): the crank joint's rate, or the
         rear wheel rate over the gear ratio for a model without a crank body."""
         if self.built.has_crank:
-            return float(self.skeleton.getVelocity(self.dof["crank"]))
+            return float(self.velocities()[self.dof["crank"]])
         return self.rear_wheel_rate / self.gear_ratio
 
     @property
@@ -333,14 +353,33 @@ class PlantReadouts:
         once per step; the records are shared, do not modify them)."""
         if self._contacts_cache[0] == self._version:
             return list(self._contacts_cache[1])
-        contacts = [self._wheel_contact(wheel) for wheel in WHEELS]
+        contacts = [values.record() for values in self.wheel_contact_values()]
         self._contacts_cache = (self._version, contacts)
         return list(contacts)
+
+    def wheel_contact_values(self) -> list[ContactValues]:
+        """``wheel_contacts`` as Python floats (``contact.ContactValues``), computed once per
+        step (the per-step readers' form; the list is shared, do not modify it)."""
+        if self._values_cache[0] == self._version:
+            return self._values_cache[1]
+        values = [self._wheel_contact(wheel) for wheel in WHEELS]
+        self._values_cache = (self._version, values)
+        return values
 
     def _rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
         """(contact point p, road normal n, axis a, centre c) of a wheel as floats: the rim
         point lowest along the road normal (``contact.contact_point``'s equations; on a
-        curved road the normal found at the point by the same fixed-point iteration)."""
+        curved road the normal found at the point by the same fixed-point iteration), cached
+        until the state changes."""
+        cache = self._step_cache()
+        key = ("rim", wheel)
+        found = cache.get(key)
+        if found is None:
+            found = cache[key] = self._find_rim_contact(wheel)
+        return found
+
+    def _find_rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
+        """``_rim_contact`` computed."""
         radius = self.wheel_radius[wheel]
         road = self.road
         (_, ax, _, cx), (_, ay, _, cy), (_, az, _, cz), _ = self._pose(f"{wheel}_wheel").tolist()
@@ -365,8 +404,8 @@ class PlantReadouts:
                 nx, ny, nz = normal_at(px, py)
         return rim_point(nx, ny, nz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz)
 
-    def _wheel_contact(self, wheel: str) -> WheelContact:
-        """One wheel's ``WheelContact`` (``contact.py``'s equations in Python floats: numpy
+    def _wheel_contact(self, wheel: str) -> ContactValues:
+        """One wheel's ``ContactValues`` (``contact.py``'s equations in Python floats: numpy
         costs more per call on 3-vectors than the arithmetic): the point of ``_rim_contact``,
         the material point's velocity v_c + w x (p - c) (w, v_c = J q' from the wheel
         node's per-state Jacobian, which its tyre wrench uses too), the wheel frame f = unit(a x n),
@@ -378,16 +417,15 @@ class PlantReadouts:
         fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
         norm = math.sqrt(fx * fx + fy * fy + fz * fz)
         fx, fy, fz = fx / norm, fy / norm, fz / norm
-        return WheelContact(
-            wheel=wheel, point=np.array([px, py, pz]), normal=np.array([nx, ny, nz]),
-            forward=np.array([fx, fy, fz]),
-            lateral=np.array([ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx]),
-            contact_velocity=np.array([vx + wy_ * dz - wz_ * dy, vy + wz_ * dx - wx_ * dz,
-                                       vz + wx_ * dy - wy_ * dx]),
+        return ContactValues(
+            wheel=wheel, point=(px, py, pz), normal=(nx, ny, nz), forward=(fx, fy, fz),
+            lateral=(ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx),
+            contact_velocity=(vx + wy_ * dz - wz_ * dy, vy + wz_ * dx - wx_ * dz,
+                              vz + wx_ * dy - wy_ * dx),
             spin_rate=wx_ * ax + wy_ * ay + wz_ * az,
             camber=math.asin(max(-1.0, min(1.0, ax * nx + ay * ny + az * nz))),
             penetration=(road.height(px, py) - pz) * nz, body=f"{wheel}_wheel",
-            angular_velocity=np.array([wx_, wy_, wz_]))
+            angular_velocity=(wx_, wy_, wz_))
 
     def body_centre(self, body_name: str) -> NDArray[np.float64]:
         """Centre of mass (world axes) of a model body, or of a plant body node (a node's
