@@ -80,8 +80,16 @@ class FastStepper:
         skel = dynamics.skeleton
         n = dynamics.n
         dt = self.dt
-        qd = skel.getVelocities()
         force = dynamics.tau
+        if self.m == 0 and not dynamics.springs:
+            # DART's integrateVelocities is q' + q'' dt, the same arithmetic as reading q''
+            # and setting q' + dt q'' (bit for bit), in one call instead of three.
+            skel.setForces(force)
+            skel.computeForwardDynamics()
+            skel.integrateVelocities(dt)
+            skel.integratePositions(dt)
+            return None
+        qd = skel.getVelocities()
         if dynamics.springs:
             force = force + dynamics.spring_forces(skel.getPositions(), qd)
         if self.m == 0:
