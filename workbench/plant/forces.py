@@ -43,6 +43,7 @@ class PlantForces:
     _node_of: Any
     _origin: Any
     _world_jacobian: Any
+    velocities: Any
     """(``PlantReadouts``: the body-node lookups and the per-state cached reads.)"""
 
     def apply_body_force(self, body_name: str, force_world: ArrayLike,
@@ -97,7 +98,7 @@ class PlantForces:
             raise ModelError(f"unknown joint (expected one of {', '.join(self.joints)})",
                              field="joint", value=joint)
         self._tau[self.dof[joint]] += torque
-        self._joint_power += torque * float(self.skeleton.getVelocity(self.dof[joint]))
+        self._joint_power += torque * float(self.velocities()[self.dof[joint]])
 
     def apply_generalized_force(self, dofs: int | Sequence[int], force: float | ArrayLike
                                 ) -> None:

@@ -234,7 +234,7 @@ class PlantReadouts:
     @property
     def steer(self) -> float:
         """Steer angle (rad) about the steer axis, positive turning left."""
-        return float(self.skeleton.getPosition(self.dof["steer"]))
+        return float(self.positions()[self.dof["steer"]])
 
     def euler_rates(self) -> NDArray[np.float64]:
         """(yaw', roll', pitch') of the rear frame (rad/s): E^-1 omega."""
@@ -305,7 +305,7 @@ class PlantReadouts:
     def crank_angle(self) -> float:
         """Crank angle (rad) relative to the frame since the reset."""
         if self.built.has_crank:
-            return float(self.skeleton.getPosition(self.dof["crank"]))
+            return float(self.positions()[self.dof["crank"]])
         return self._crank_angle
 
     @property
@@ -321,7 +321,7 @@ class PlantReadouts:
         if joint not in self.dof:
             raise ModelError(f"unknown joint (expected one of {', '.join(self.joints)})",
                              field="joint", value=joint)
-        return float(self.skeleton.getPosition(self.dof[joint]))
+        return float(self.positions()[self.dof[joint]])
 
     def joint_rate(self, joint: str) -> float:
         """Rate (rad/s) of a joint relative to its parent body."""
@@ -330,7 +330,7 @@ class PlantReadouts:
         if joint not in self.dof:
             raise ModelError(f"unknown joint (expected one of {', '.join(self.joints)})",
                              field="joint", value=joint)
-        return float(self.skeleton.getVelocity(self.dof[joint]))
+        return float(self.velocities()[self.dof[joint]])
 
     def kinetic_energy(self) -> float:
         """Kinetic energy of all bodies (J), from DART."""
