@@ -121,3 +121,20 @@ def test_rotation_matrix_is_the_exponential_map():
     for vector in ([0.3, -0.2, 1.1], [1e-12, 0.0, 0.0], [0.0, 3.0, 0.1]):
         expected = Rotation.from_rotvec(vector).as_matrix()
         assert np.abs(rotation_matrix(np.array(vector)) - expected).max() < 1e-12
+
+
+def test_bracket_cache_gives_the_schedules_weights_and_designs(model, tyres):
+    """The per-bracket lookup of ``TurnFollower.apply`` (``_scheduled_blend``) gives
+    ``scheduled``'s weights to the bit and ``_blend``'s stacked designs, between nodes, on a
+    node (a corner of zero weight left out) and a second time from the kept bracket."""
+    follower = TurnFollower(model, tyres, Track(bends_course()), None,
+                            BalanceController(model.benchmark))
+    for speed, curvature in ((9.0, 0.0317), (9.0, -0.0317), (8.0, 0.0), (10.0, 0.02),
+                             (9.0, 0.0317), (8.0, 0.0), (8.7, 0.0123)):
+        parts = follower.scheduled(speed, curvature)
+        stack, constants = follower._blend(parts)
+        weights, cached_stack, cached_constants, rolls = follower._scheduled_blend(
+            speed, curvature)
+        assert weights == [weight for weight, _ in parts]
+        assert cached_stack is stack and cached_constants == constants
+        assert rolls == [design.turn.roll for _, design in parts]

@@ -171,3 +171,33 @@ def test_mass_matrix_from_the_body_reads_is_darts() -> None:
     reads.fresh()
     expected = plant.skeleton.getMassMatrix()
     assert np.max(np.abs(reads.mass_matrix() - expected)) < 1e-12 * np.max(np.abs(expected))
+
+
+@pytest.mark.parametrize("contact", ["rolling", "tyre"])
+def test_cached_rates_and_contacts_are_darts(contact: str) -> None:
+    """The joint rates, angles and the wheel contacts read from the per-state cache equal
+    DART's direct reads and ``WheelContact``'s arrays exactly, after a step and after
+    ``set_configuration`` (the cache follows the state)."""
+    plant = build_plant("benchmark", contact=contact)
+    plant.reset(speed=5.0, roll=0.1, steer=0.05, roll_rate=0.2)
+    skeleton = plant.skeleton
+    for change in ("step", "configuration"):
+        if change == "step":
+            plant.step(20)
+        else:
+            positions = skeleton.getPositions()
+            positions[plant.dof["steer"]] += 0.02
+            plant.set_configuration(positions, 1.1 * skeleton.getVelocities())
+        for joint, index in plant.dof.items():
+            assert plant.joint_rate(joint) == skeleton.getVelocity(index)
+            assert plant.joint_angle(joint) == skeleton.getPosition(index)
+        assert plant.rear_wheel_rate == skeleton.getVelocity(plant.dof["rear_hub"])
+        assert plant.steer_rate == skeleton.getVelocity(plant.dof["steer"])
+        assert plant.steer == skeleton.getPosition(plant.dof["steer"])
+        np.testing.assert_array_equal(plant.position, plant.ground_point())
+        for values, record in zip(plant.wheel_contact_values(), plant.wheel_contacts()):
+            for name in ("point", "normal", "forward", "lateral", "contact_velocity",
+                         "angular_velocity"):
+                np.testing.assert_array_equal(getattr(record, name), getattr(values, name))
+            assert (record.spin_rate, record.camber, record.penetration) == (
+                values.spin_rate, values.camber, values.penetration)
