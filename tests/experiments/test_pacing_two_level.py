@@ -7,9 +7,9 @@ W' 20 kJ (assumed), Pmax 1.5 CP; 4.4 m/s of wind from the east.
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
+from workbench.course.builders import out_and_back_course
 from workbench.course.course import Course
 from workbench.experiments.pacing_study import default_limit, pace
 from workbench.reduced.martin_pointmass import RiderBike, SteadyWind
@@ -21,13 +21,7 @@ PHYSIOLOGY = CriticalPower(289.0, 20000.0)
 
 def windy_course() -> Course:
     """40 km flat out and back: 5 km legs heading east then west in turn (5 m samples)."""
-    d = np.arange(0.0, 40000.0 + 1.0, 5.0)
-    east = (np.minimum(d // 5000.0, 7) % 2) == 0
-    heading = np.where(east, 0.0, np.pi)
-    x = np.concatenate([[0.0], np.cumsum(np.diff(d) * np.cos(heading[1:]))])
-    zeros = np.zeros_like(d)
-    return Course("Atkinson windy 40 km", d, x, zeros.copy(), zeros.copy(), zeros.copy(),
-                  heading, zeros.copy(), synthetic=True)
+    return out_and_back_course(40000.0, 5000.0, 5.0, name="Atkinson windy 40 km")
 
 
 @pytest.fixture(scope="module")

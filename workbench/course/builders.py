@@ -62,3 +62,18 @@ def bends_course(*, straight: float = 250.0, radius: float = 30.0, spacing: floa
     xy = np.array(points)
     return Course.from_points(xy[:, 0], xy[:, 1], np.zeros(len(xy)), name="bends 30 m",
                               spacing=spacing, synthetic=True)
+
+
+def out_and_back_course(length_m: float, leg_m: float, spacing_m: float, *,
+                        name: str = "out and back") -> Course:
+    """A flat course of legs ``leg_m`` long heading east (+x) then west in turn, sampled
+    every ``spacing_m``: with 40 km, 5 km legs and a steady wind, the windy 40 km assumed
+    for Atkinson et al. (2007)'s windy case (docs/pacing.md)."""
+    d = np.arange(0.0, length_m + 1.0, spacing_m)
+    last_leg = math.ceil(length_m / leg_m) - 1
+    east = (np.minimum(d // leg_m, last_leg) % 2) == 0
+    heading = np.where(east, 0.0, np.pi)
+    x = np.concatenate([[0.0], np.cumsum(np.diff(d) * np.cos(heading[1:]))])
+    zeros = np.zeros_like(d)
+    return Course(name, d, x, zeros.copy(), zeros.copy(), zeros.copy(), heading,
+                  zeros.copy(), synthetic=True)
