@@ -1,10 +1,14 @@
-"""Fixtures of the browser tests: one headless Chromium per test module, and the pages a test
-opens, closed at its end."""
+"""Fixtures of the GUI tests: one headless Chromium per test module, the pages a test opens
+(closed at its end), and a presenter-mode workbench on the linear stand-in plant."""
 
 from __future__ import annotations
 
 import pytest
 from chromium import CHROMIUM, CHROMIUM_ARGS, PAGES
+from gui_stand_in import LinearStandInPlant
+from waiting import free_port
+
+from workbench.gui.app import Workbench, WorkbenchOptions
 
 
 @pytest.fixture(scope="module")
@@ -26,3 +30,14 @@ def pages(browser):
         if not page.is_closed():
             page.close()
     PAGES.clear()
+
+
+@pytest.fixture
+def presenter():
+    """One shared session (presenter mode) on the benchmark, on the linear stand-in plant:
+    fast."""
+    bench = Workbench(WorkbenchOptions(port=free_port(), model="benchmark", course=None,
+                                       launch_roll_rate=0.0, publish_rate=20.0, shared=True),
+                      plant_factory=LinearStandInPlant).start()
+    yield bench
+    bench.stop()

@@ -36,15 +36,6 @@ def wait_for(condition, timeout: float = 20.0, interval: float = 0.05):
     return wait_until(condition, timeout, interval)
 
 
-@pytest.fixture
-def presenter():
-    """One shared session (presenter mode) on the linear stand-in plant: fast."""
-    bench = Workbench(WorkbenchOptions(port=free_port(), model="benchmark", course=None,
-                                       launch_roll_rate=0.0, publish_rate=20.0, shared=True),
-                      plant_factory=LinearStandInPlant).start()
-    yield bench
-    bench.stop()
-
 
 def test_a_50_n_push_rolls_the_gui_bicycle_as_much_as_the_linear_model_predicts():
     """Issue 14 "What it must show": a 50 N push for 0.1 s on the GUI's default bicycle

@@ -11,13 +11,11 @@ import math
 
 import numpy as np
 import pytest
-from gui_stand_in import LinearStandInPlant
 from waiting import free_port
 from waiting import wait_for as wait_until
 
 from workbench import eigen, load_model
 from workbench.core.paths import MODELS_DIR, SCENARIOS_DIR
-from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.model_menu import shipped_model_names
 from workbench.gui.plot_views import rides_tyres
 from workbench.gui.scenario_menu import USER_SCENARIO
@@ -33,15 +31,6 @@ def wait_for(condition, timeout: float = 30.0, interval: float = 0.05):
     """``waiting.wait_for`` with this module's longer default timeout."""
     return wait_until(condition, timeout, interval)
 
-
-@pytest.fixture
-def presenter():
-    """One shared session on the benchmark (the linear stand-in plant: fast)."""
-    bench = Workbench(WorkbenchOptions(port=free_port(), model="benchmark", course=None,
-                                       launch_roll_rate=0.0, publish_rate=20.0, shared=True),
-                      plant_factory=LinearStandInPlant).start()
-    yield bench
-    bench.stop()
 
 
 def test_the_menu_lists_the_shipped_models_and_not_the_rider_file():

@@ -54,15 +54,6 @@ def rotation(wxyz) -> np.ndarray:
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
-@pytest.fixture
-def presenter():
-    """One shared session (presenter mode) on the linear stand-in plant: fast."""
-    bench = Workbench(WorkbenchOptions(port=free_port(), model="benchmark", course=None,
-                                       launch_roll_rate=0.0, publish_rate=20.0, shared=True),
-                      plant_factory=LinearStandInPlant).start()
-    yield bench
-    bench.stop()
-
 
 # -- a. the help ---------------------------------------------------------------------------
 def gui_labels(tab: TabClient) -> tuple[set[str], set[str]]:
