@@ -17,6 +17,7 @@ from waiting import free_port
 from waiting import wait_for as wait_until
 
 from workbench import load_model
+from workbench.components.tyre import TyreParameters
 from workbench.experiments.lessons import lesson_names, load_lesson
 from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.eigen_panel import speed_meanings
@@ -214,7 +215,7 @@ def test_tyre_plant_eigenvalues_join_the_plot_from_their_own_worker(fresh_bench)
     model = wait_for(lambda: shared.eigen_model if shared.eigen_model is not None
                      and shared.eigen_model is bench.simulation.model
                      and shared.eigen_model.name == benchmark.name else None, timeout=60.0)
-    shared.tyre_worker.submit(model)
+    shared.tyre_worker.submit(model, (TyreParameters(), TyreParameters()))  # the paper's
     wait_for(lambda: shared.eigen_panel.frequency.tyre is not None, timeout=60.0)
     tyre = shared.eigen_panel.frequency.tyre
     assert tyre.rolling_weave_speed == pytest.approx(4.2924, abs=1e-3)

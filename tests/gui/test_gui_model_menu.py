@@ -16,11 +16,13 @@ from waiting import wait_for as wait_until
 
 from workbench import eigen, load_model
 from workbench.core.paths import MODELS_DIR, SCENARIOS_DIR
+from workbench.gui.eigen_panel import TYRE_SPEEDS
 from workbench.gui.model_menu import shipped_model_names
-from workbench.gui.plot_views import rides_tyres
+from workbench.gui.plot_views import rides_tyres, run_tyres
 from workbench.gui.scenario_menu import USER_SCENARIO
 from workbench.gui.serve import serve
 from workbench.gui.simulation import model_bodies
+from workbench.linearisation.tyre_stability import tyre_stability
 from workbench.model.toml_files import resolve_model_path
 from workbench.scenario.scenario import Scenario
 
@@ -141,7 +143,7 @@ def test_a_user_scenario_on_tyres_shows_the_tyre_plots_and_tyre_eigenvalues():
     is "Your scenario", a name not among the library's tyre scenarios): the run rides tyres,
     so the tyre-force and slip plots are shown and the tyre plant's eigenvalues (paper §6,
     ``workbench.linearisation.tyre_stability``) come onto the eigenvalue plot; the rolling
-    sine-road scenario keeps them hidden."""
+    sine-road scenario keeps them hidden. The sweep rides the scenario's own tyres."""
     rolling = Scenario.from_toml(SCENARIOS_DIR / "benchmark_sine_road.toml")
     bench = serve(rolling.with_duration(1.0), port=free_port(), block=False, shared=True)
     try:
@@ -161,7 +163,14 @@ def test_a_user_scenario_on_tyres_shows_the_tyre_plots_and_tyre_eigenvalues():
         wait_for(lambda: session.plot_views.shown == (True, False))
         assert session.forces_plot.handle.visible and session.camber_plot.handle.visible
         wait_for(lambda: session.eigen_plot.tyre is not None, timeout=120.0)
-        speeds, weave, _ = session.eigen_plot.tyre
+        speeds, weave, capsize = session.eigen_plot.tyre
         assert len(speeds) == 20 and np.all(np.isfinite(weave))
+        # the sweep rides the scenario's tyres: its [contact.tyre] cornering stiffness of
+        # 12 F_z per rad, not the model's [tyres] (the paper's 10.9)
+        rear, front = run_tyres(bench.simulation)
+        assert rear.cornering_stiffness_per_load == front.cornering_stiffness_per_load == 12.0
+        own = tyre_stability(bench.simulation.model, TYRE_SPEEDS, tyres=(rear, front))
+        assert weave == pytest.approx(own.tyre_weave.real, rel=1e-12, abs=1e-12)
+        assert capsize == pytest.approx(own.tyre_capsize, rel=1e-12, abs=1e-12)
     finally:
         bench.stop()

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from workbench.components.tyre import TyreParameters
@@ -57,6 +58,29 @@ def test_realistic_tyres_move_weave_up_and_stabilise_capsize():
     plain = TyrePlantLinearisation("benchmark", (no_twist, no_twist))
     assert critical_speed(plain, "weave", 3.0, 8.0) == pytest.approx(4.20, abs=0.01)
     assert critical_speed(plain, "capsize", 4.0, 15.0) == pytest.approx(5.38, abs=0.01)
+
+
+def test_tyre_stability_on_given_tyres_is_the_named_sets_and_follows_a_change():
+    """``tyre_stability(..., tyres=(rear, front))`` (a scenario's tyres, the browser's tyre
+    sweep): the stiff pair given as parameters gives the "stiff" set's eigenvalues bit for
+    bit, the paper's pair the "model" set's; a stiffer cornering tyre (12 F_z per rad for
+    the paper's 10.9) moves the tyre weave eigenvalue; a malformed pair is one ModelError."""
+    from workbench.linearisation.tyre_stability import tyre_stability
+
+    speeds = np.array([3.0, 5.0, 7.0])
+    named = tyre_stability("benchmark", speeds, tyres="stiff")
+    given = tyre_stability("benchmark", speeds, tyres=(stiff_tyres(), stiff_tyres()))
+    assert given.tyres == "given" and named.tyres == "stiff"
+    assert np.array_equal(given.tyre_weave, named.tyre_weave)
+    assert np.array_equal(given.tyre_capsize, named.tyre_capsize)
+    model = tyre_stability("benchmark", speeds)
+    paper = tyre_stability("benchmark", speeds, tyres=(TyreParameters(), TyreParameters()))
+    assert np.array_equal(paper.tyre_weave, model.tyre_weave)
+    stiffer = TyreParameters(cornering_stiffness_per_load=12.0)
+    changed = tyre_stability("benchmark", speeds, tyres=(stiffer, stiffer))
+    assert np.min(np.abs(changed.tyre_weave - model.tyre_weave)) > 1e-3
+    with pytest.raises(ModelError, match="field 'tyres'"):
+        tyre_stability("benchmark", speeds, tyres=(stiffer,))
 
 
 @pytest.mark.slow

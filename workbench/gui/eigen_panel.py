@@ -24,6 +24,7 @@ import numpy as np
 import viser
 import viser.uplot as uplot
 
+from ..components.tyre import TyreParameters
 from ..linearisation.tyre_stability import TyreStability, tyre_stability
 from ..model.files import Model
 from ..reduced.whipple import EigenResult
@@ -47,16 +48,17 @@ _sweep_lock = threading.Lock()
 _sweep_pool: ProcessPoolExecutor | None = None
 
 
-def tyre_sweep(model: Model) -> TyreStability:
-    """The tyre plant's weave and capsize at ``TYRE_SPEEDS`` beside the knife-edge model's,
-    computed in the shared sweep process (see ``SWEEPS_PER_PROCESS``)."""
+def tyre_sweep(model: Model, tyres: tuple[TyreParameters, TyreParameters]) -> TyreStability:
+    """The tyre plant's weave and capsize at ``TYRE_SPEEDS`` on (rear, front) ``tyres`` (the
+    run's own, its scenario's tyre changes included) beside the knife-edge model's, computed
+    in the shared sweep process (see ``SWEEPS_PER_PROCESS``)."""
     global _sweep_pool
     with _sweep_lock:
         if _sweep_pool is None:
             _sweep_pool = ProcessPoolExecutor(
                 1, mp_context=multiprocessing.get_context("spawn"),
                 max_tasks_per_child=SWEEPS_PER_PROCESS)
-        future = _sweep_pool.submit(tyre_stability, model, TYRE_SPEEDS)
+        future = _sweep_pool.submit(tyre_stability, model, TYRE_SPEEDS, tyres=tyres)
     return future.result()
 
 

@@ -29,26 +29,27 @@ def knife_edge_sweep(model: Model) -> EigenResult:
 
 
 class EigenWorker:
-    """Computes ``compute(model)`` (by default ``knife_edge_sweep``) for the newest submitted
-    model on its thread."""
+    """Computes ``compute(model, *inputs)`` (by default ``knife_edge_sweep(model)``) for the
+    newest submitted model (and its inputs) on its thread."""
 
     def __init__(self, on_result: Callable[[Model, Any], None],
                  on_error: Callable[[str], None] = lambda message: None, *,
-                 compute: Callable[[Model], Any] = knife_edge_sweep) -> None:
+                 compute: Callable[..., Any] = knife_edge_sweep) -> None:
         self.on_result = on_result
         self.on_error = on_error
         self.compute = compute
         self._lock = threading.Lock()
-        self._wanted: Model | None = None
+        self._wanted: tuple[Model, tuple[Any, ...]] | None = None
         self._wakeup = threading.Event()
         self._stop = False
         self._thread = threading.Thread(target=self._run, name="eigen-worker", daemon=True)
         self._thread.start()
 
-    def submit(self, model: Model) -> None:
-        """Ask for the sweep of ``model``; a pending older request is dropped."""
+    def submit(self, model: Model, *inputs: Any) -> None:
+        """Ask for the sweep of ``model`` (with ``inputs``, passed on to ``compute``); a
+        pending older request is dropped."""
         with self._lock:
-            self._wanted = model
+            self._wanted = (model, inputs)
         self._wakeup.set()
 
     def stop(self) -> None:
@@ -61,14 +62,15 @@ class EigenWorker:
         while True:
             self._wakeup.wait()
             with self._lock:
-                model, self._wanted = self._wanted, None
+                wanted, self._wanted = self._wanted, None
                 self._wakeup.clear()
             if self._stop:
                 return
-            if model is None:
+            if wanted is None:
                 continue
+            model, inputs = wanted
             try:
-                result = self.compute(model)
+                result = self.compute(model, *inputs)
             except ModelError as error:
                 self.on_error(str(error))
                 continue

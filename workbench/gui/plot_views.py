@@ -41,6 +41,15 @@ def rides_tyres(simulation: Any) -> bool:
     return run is not None and run.rig.tyres is not None
 
 
+def run_tyres(simulation: Any) -> tuple[Any, Any] | None:
+    """The (rear, front) ``TyreParameters`` the run of a ``gui.simulation.Simulation`` rides
+    (its scenario's ``[contact.*]`` changes applied), or None on knife-edge wheels."""
+    if not rides_tyres(simulation):
+        return None
+    parameters = simulation.session.rig.tyres.parameters
+    return parameters["rear"], parameters["front"]
+
+
 def on_course(simulation: Any) -> bool:
     """True on a time trial with a course (the course plot's distance axis)."""
     return simulation.settings.scenario == TIME_TRIAL and simulation.course is not None

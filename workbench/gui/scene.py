@@ -133,8 +133,25 @@ class Scene:
         self.bodies: list[RigidBody] = []
         self.ground_height = 0.0
         """Height (m) of the ground grid: 0, or just below the lowest point of a course."""
+        self.course: Any = None
+        """The course drawn at ``/world/course`` (None: none yet)."""
+        self.course_node: Any = None
+        self.course_ground = 0.0
+        """The ground grid's height under the drawn course."""
         self.held = False
         """True while ``show_poses`` holds the bodies (a mode animation): ``update`` waits."""
+
+    def show_course(self, course: Any | None) -> None:
+        """Show ``course`` as a road ribbon (``set_course``: drawn once per course, sent only
+        when first shown), or hide the ribbon (None: a scenario that does not ride it), the
+        ground grid back at zero."""
+        if course is not None and course is not self.course:
+            self.set_course(course)
+        if self.course_node is not None:
+            visible = course is not None
+            if self.course_node.visible != visible:
+                self.course_node.visible = visible
+            self.ground_height = self.course_ground if visible else 0.0
 
     def set_course(self, course: Any) -> None:
         """The course as a 3 m wide road ribbon coloured by gradient (blue downhill, grey
@@ -143,7 +160,7 @@ class Scene:
         x = np.asarray(course.x, dtype=float) - course.x[0]
         y = np.asarray(course.y, dtype=float) - course.y[0]
         z = np.asarray(course.z, dtype=float) - course.z[0] - 0.005
-        self.ground_height = float(np.min(z)) - 0.05
+        self.course_ground = self.ground_height = float(np.min(z)) - 0.05
         heading = np.asarray(course.heading, dtype=float)
         normal = np.stack([-np.sin(heading), np.cos(heading), np.zeros_like(heading)], axis=1)
         centre = np.stack([x, y, z], axis=1)
@@ -160,7 +177,10 @@ class Scene:
         rgba = np.concatenate([colours, np.full((len(x), 1), 255.0)], axis=1).astype(np.uint8)
         mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False,
                                vertex_colors=np.repeat(rgba, 2, axis=0))
-        self.api.add_mesh_trimesh("/world/course", mesh)
+        if self.course_node is not None:
+            self.course_node.remove()
+        self.course_node = self.api.add_mesh_trimesh("/world/course", mesh)
+        self.course = course
 
     def set_model(self, model: Model, bodies: list[RigidBody]) -> None:
         """(Re)create the body nodes for ``bodies`` of ``model`` (after a geometry change).

@@ -33,7 +33,7 @@ from .loop_writer import LoopWriter
 from .mode_animation import ModeAnimation
 from .model_menu import ModelMenu
 from .pacing_panel import PacingControls, WPrimePlot
-from .plot_views import PlotViews, rides_tyres
+from .plot_views import PlotViews, on_course, run_tyres
 from .plots import EigenPlot, TimeSeriesPlot
 from .road_view import RoadView
 from .root_locus import RootLocusView
@@ -151,8 +151,6 @@ class Session:
             self.help = gui.add_markdown(help_markdown())
         self.plots_panel.dock_left()
         self.plots_panel.set_width(440)
-        if simulation.course is not None:
-            self.scene.set_course(simulation.course)
         self.eigen_worker = EigenWorker(self._eigen_ready, self._eigen_failed)
         self.tyre_worker = EigenWorker(self._tyre_ready, self._eigen_failed, compute=tyre_sweep)
         simulation.on_model_change = self._model_changed
@@ -194,8 +192,9 @@ class Session:
         the next publish."""
         linear = self.linear_model
         self.eigen_worker.submit(linear or model)
-        if linear is None and rides_tyres(self.simulation):
-            self.tyre_worker.submit(model)
+        tyres = run_tyres(self.simulation)  # the scenario's tyre changes included
+        if linear is None and tyres is not None:
+            self.tyre_worker.submit(model, tyres)
         with self._lock:
             self._pending_model = model
 
@@ -266,6 +265,8 @@ class Session:
                                             self.simulation.live_fields)
                 self.pacing.show(self.simulation)
             self.model_menu.show(self.linear_model or self.simulation.base_model)
+            self.scene.show_course(self.simulation.course if on_course(self.simulation)
+                                   else None)
             self.scene.update(snapshot)
             self.road_view.frame(self.simulation)
             self.views.frame(snapshot)

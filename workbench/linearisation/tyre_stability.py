@@ -203,7 +203,8 @@ class TyreStability:
     eigenvalue (``tyre_modes``) and the rolling model's (Meijaard 2007; NaN where that mode
     does not exist at that speed). Critical speeds in m/s, None where the mode does not cross
     zero in the range: the weave speed where the weave's real part turns negative, the
-    capsize speed where the capsize eigenvalue turns positive.
+    capsize speed where the capsize eigenvalue turns positive. ``tyres``: the tyre set's
+    name (``TYRE_SETS``), or "given" for tyres passed as parameters.
     """
 
     model_name: str
@@ -262,18 +263,26 @@ def modes_at(model: Model, tyres: tuple[TyreParameters, TyreParameters],
     return [tyre_modes(lin, speed) for speed in speeds]
 
 
-def tyre_stability(model: Model | str, speeds: NDArray[np.float64], *, tyres: str = "model",
+def tyre_stability(model: Model | str, speeds: NDArray[np.float64], *,
+                   tyres: str | tuple[TyreParameters, TyreParameters] = "model",
                    progress: bool = False, jobs: int = 1) -> TyreStability:
     """Weave and capsize against speed on tyres and on knife-edge wheels (``TyreStability``).
 
-    ``tyres``: "model" (the model's ``[tyres]``, the paper's values by default) or "stiff"
-    (``stiff_tyres``, which must reproduce the rolling model). The tyre plant is linearised
+    ``tyres``: "model" (the model's ``[tyres]``, the paper's values by default), "stiff"
+    (``stiff_tyres``, which must reproduce the rolling model) or a (rear, front) pair of
+    ``TyreParameters`` (a scenario's tyres: ``workbench.scenario.build.tyres_of``; the
+    result's ``tyres`` then reads "given"). The tyre plant is linearised
     numerically at every speed (``TyrePlantLinearisation``); the rolling model's eigenvalues
     are the benchmark form's (Meijaard 2007, eq. A 1), its critical speeds found as roots.
     ``jobs`` > 1 shares the sweep among that many processes (``workbench.core.process_pool``,
     ``modes_at``), with the same numbers; the critical speeds are refined here.
     """
-    if tyres not in TYRE_SETS:
+    given = not isinstance(tyres, str)
+    if given and not (len(tyres) == 2
+                      and all(isinstance(t, TyreParameters) for t in tyres)):
+        raise ModelError("tyres must be a tyre set's name or a (rear, front) pair of "
+                         "TyreParameters", field="tyres", value=repr(tyres))
+    if not given and tyres not in TYRE_SETS:
         raise ModelError(f"unknown tyre set (expected one of {', '.join(TYRE_SETS)})",
                          field="tyres", value=tyres)
     model = load_model(model) if isinstance(model, str) else model
@@ -282,8 +291,12 @@ def tyre_stability(model: Model | str, speeds: NDArray[np.float64], *, tyres: st
             or np.any(np.diff(v) <= 0.0):
         raise ModelError("speeds must be at least two increasing positive numbers of m/s",
                          field="speeds", value=np.asarray(speeds).tolist())
-    tyre_pair = (stiff_tyres(), stiff_tyres()) if tyres == "stiff" else \
-        tyres_from_model_sections(model.sections, source=model.source)
+    if given:
+        tyre_pair = (tyres[0], tyres[1])
+    elif tyres == "stiff":
+        tyre_pair = (stiff_tyres(), stiff_tyres())
+    else:
+        tyre_pair = tyres_from_model_sections(model.sections, source=model.source)
     lin = TyrePlantLinearisation(model, tyre_pair)
     if checked_jobs(jobs, field="jobs") == 1:
         modes = [tyre_modes(lin, float(speed)) for speed in
@@ -301,7 +314,7 @@ def tyre_stability(model: Model | str, speeds: NDArray[np.float64], *, tyres: st
     rolling_capsize = np.where(rolling.modes[:, 2] == "capsize",
                                rolling.eigenvalues[:, 2].real, np.nan)
     return TyreStability(
-        model_name=model.name, tyres=tyres, speeds=v, tyre_weave=weave, tyre_capsize=capsize,
+        model_name=model.name, tyres="given" if given else tyres, speeds=v, tyre_weave=weave, tyre_capsize=capsize,
         rolling_weave=rolling_weave, rolling_capsize=rolling_capsize,
         tyre_weave_speed=_first_crossing(lin, "weave", v, weave.real, falling=True),
         tyre_capsize_speed=_first_crossing(lin, "capsize", v, capsize, falling=False),
