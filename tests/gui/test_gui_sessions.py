@@ -18,7 +18,7 @@ from waiting import wait_for as wait_until
 from workbench.gui.app import Workbench, WorkbenchOptions
 from workbench.gui.events import Push, SetPaused, SetValue
 from workbench.gui.plots import MAX_SAMPLES
-from workbench.gui.sessions import FULL_MESSAGE, PLOTS_DELAY
+from workbench.gui.sessions import FULL_GRACE, FULL_MESSAGE, PLOTS_DELAY
 
 
 def wait_for(condition, timeout: float = 20.0, interval: float = 0.05):
@@ -149,6 +149,31 @@ def test_a_tab_beyond_the_limit_is_told_the_server_is_full():
     finally:
         for tab in tabs:
             tab.close()
+        bench.stop()
+
+
+def test_a_tab_opened_as_another_closes_gets_its_place():
+    """A visitor at the limit who closes a tab and at once opens another (a reload) gets a
+    session, not "server full": the new tab waits up to ``FULL_GRACE`` for the closed tab's
+    disconnect (before, it was refused when it arrived first, as here, where the new tab
+    connects just before the old one closes)."""
+    bench = Workbench(WorkbenchOptions(port=free_port(), model="benchmark", course=None,
+                                       max_sessions=1), plant_factory=LinearStandInPlant)
+    first = TabClient(bench.url)
+    later = None
+    try:
+        wait_for(lambda: len(bench.sessions) == 1 and all(bench.sessions.sessions.values()))
+        (old,) = bench.sessions.sessions
+        later = TabClient(bench.url)  # arrives before the server has handled the close ...
+        first.close()  # ... of the tab it replaces
+        wait_for(lambda: any(c != old and s is not None
+                             for c, s in dict(bench.sessions.sessions).items()))
+        assert not bench.sessions.refused and not later.saw("The server is full")
+        assert FULL_GRACE >= 1.0
+    finally:
+        for tab in (first, later):
+            if tab is not None:
+                tab.close()
         bench.stop()
 
 

@@ -115,12 +115,10 @@ def open_tab(bench, tabs: list, client_of: dict) -> None:
     client_of[id(tab)] = (set(bench.sessions.sessions) - before).pop()
 
 
-def close_tab(bench, tab: TabClient, client_of: dict) -> None:
-    """Close a tab and wait until the server has released its session (a visitor who
-    arrives before that finds the server full, as a real one would)."""
+def close_tab(tab: TabClient) -> None:
+    """Close a tab; the next visitor arrives at once (the server gives it the closed tab's
+    place when that disconnect is handled: ``sessions.FULL_GRACE``)."""
     tab.close()
-    client = client_of[id(tab)]
-    wait_until(lambda: client not in bench.sessions.sessions, "a closed tab's session freed")
 
 
 def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
@@ -159,7 +157,7 @@ def test_concurrent_sessions_driven_at_random_for_ten_minutes(capfd):
                 rng.choice(sessions).events.post(random_event(rng))
             if rng.random() < 0.01:  # a tab closes, a new visitor arrives
                 gone = tabs.pop(rng.randrange(len(tabs)))
-                close_tab(bench, gone, client_of)
+                close_tab(gone)
                 everyone.append(gone)
                 open_tab(bench, tabs, client_of)
             time.sleep(rng.uniform(0.02, 0.3))

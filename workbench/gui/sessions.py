@@ -8,8 +8,9 @@ built (a write from another thread while a tab connects can stall that tab, see
 ``workbench.gui.loop_writer``); the simulation itself (plant build, the balance controller's
 Riccati solves) is made on a worker thread meanwhile, so the event loop, and every other tab,
 never waits on physics. One simulation is kept built in advance, so that the first tab's
-bicycle arrives without waiting for a plant build. A tab beyond the limit gets one line
-saying the server is full.
+bicycle arrives without waiting for a plant build. A tab beyond the limit waits
+``FULL_GRACE`` seconds for a place (a tab closed just before may not be disconnected yet),
+then gets one line saying the server is full.
 
 First paint: a tab's panel and bicycle are sent first and the rest of its page (the plots
 panel with its hidden tabs, the course, the views) ``PLOTS_DELAY`` seconds later, so that
@@ -32,6 +33,7 @@ import ctypes.util
 import gc
 import os
 import threading
+import time
 from typing import Callable
 
 import viser
@@ -43,6 +45,11 @@ FULL_MESSAGE = ("### The server is full\n\nThis workbench already runs {limit} s
                 "its limit (`--max-sessions`). Close another tab, or try again in a while.")
 """What a tab beyond the limit shows (``{limit}`` is the limit)."""
 
+
+FULL_GRACE = 3.0
+"""Seconds a tab that finds the server full waits for a place before it is refused: a visitor
+who closes a tab and opens another (a reload) arrives before the server has handled the
+closed tab's disconnect, and must not be told the server is full."""
 
 PLOTS_DELAY = 0.5
 """Seconds between sending a tab's panel and bicycle and building the rest of its page."""
@@ -138,14 +145,23 @@ class SessionManager:
             self._spare = self._builder.submit(self.make_simulation)
         return spare
 
-    async def _connect(self, client: viser.ClientHandle) -> None:
+    def _reserve(self, client_id: int) -> bool:
+        """Reserve a place for ``client_id``'s session; False when the server is full."""
         with self._lock:
-            full = len(self.sessions) >= self.max_sessions
-            if full:
-                self.refused.add(client.client_id)
-            else:
-                self.sessions[client.client_id] = None  # type: ignore[assignment]  # reserved
+            if len(self.sessions) >= self.max_sessions:
+                return False
+            self.sessions[client_id] = None  # type: ignore[assignment]  # reserved
+            return True
+
+    async def _connect(self, client: viser.ClientHandle) -> None:
+        deadline = time.monotonic() + FULL_GRACE
+        while not (reserved := self._reserve(client.client_id)) and \
+                time.monotonic() < deadline:
+            await asyncio.sleep(0.05)  # a tab closed just now may not be disconnected yet
+        full = not reserved
         if full:
+            with self._lock:
+                self.refused.add(client.client_id)
             client.gui.add_markdown(FULL_MESSAGE.format(limit=self.max_sessions))
             return
         try:
