@@ -19,6 +19,7 @@ def run_json(capsys, argv: list[str]) -> dict:
     return json.loads(capsys.readouterr().out)
 
 
+@pytest.mark.slow  # about 28 s (a 3D ride): CI runs it, `pytest -m slow`
 def test_timetrial_json_on_the_flat_matches_the_steady_speed(capsys, tmp_path):
     """A 10 km flat time trial at 250 W started at the steady speed averages that speed."""
     rider = RiderBike(mass=80.0, cda=0.30, crr=0.004)

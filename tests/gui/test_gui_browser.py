@@ -127,6 +127,7 @@ def test_page_loads_only_from_localhost_and_shows_the_controls(browser, workbenc
     page.close()
 
 
+@pytest.mark.slow  # about 29 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_scene_holds_one_ellipsoid_per_body(browser, workbench, pages):
     page = open_page(browser, workbench)
     names = wait_for(lambda: [n for n in page.evaluate(
@@ -137,6 +138,7 @@ def test_scene_holds_one_ellipsoid_per_body(browser, workbench, pages):
     assert len(names) == len(bodies) == 4
 
 
+@pytest.mark.slow  # about 30 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_trail_slider_changes_the_model_and_the_weave_speed_shown(browser, workbench, pages):
     """Benchmark bicycle: weave speed 4.29 m/s at c = 0.08 m (Meijaard 2007 Table 2); less
     trail moves it (the page's eigenvalue plot title shows the new value)."""
@@ -163,6 +165,7 @@ def test_trail_slider_changes_the_model_and_the_weave_speed_shown(browser, workb
     page.close()
 
 
+@pytest.mark.slow  # about 23 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_push_produces_a_roll_response_in_the_plot_data(browser, workbench, pages):
     """Launched upright with no roll rate, the bicycle runs at zero roll until the page's push
     button gives it 10 N for 0.1 s; the roll series of the plot then moves."""
@@ -178,6 +181,7 @@ def test_push_produces_a_roll_response_in_the_plot_data(browser, workbench, page
     page.close()
 
 
+@pytest.mark.slow  # about 49 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_two_tabs_both_update_and_closing_one_leaves_the_other(browser, workbench, pages):
     """Both pages' elapsed-time readouts advance; after one closes, the other's still does.
     Polled rather than read after a fixed wait: under SwiftShader on a loaded machine a page
@@ -194,6 +198,7 @@ def test_two_tabs_both_update_and_closing_one_leaves_the_other(browser, workbenc
     second.close()
 
 
+@pytest.mark.slow  # about 45 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_extreme_sliders_never_crash_or_freeze_the_server(browser, workbench, pages):
     page = open_page(browser, workbench)
     for label, value in (("Trail (m)", -0.1), ("Head angle (deg)", 60), ("Head angle (deg)", 85),
@@ -238,6 +243,7 @@ def test_extreme_sliders_never_crash_or_freeze_the_server(browser, workbench, pa
     page.close()
 
 
+@pytest.mark.slow  # about 20 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_screenshot_of_the_running_workbench(browser, workbench, pages, tmp_path):
     """A screenshot of the running page. With UPDATE_SCREENSHOT=1 it is the README's
     docs/workbench.png: the default model (road59, bicycle and rider) on its own server."""

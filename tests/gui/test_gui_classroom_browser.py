@@ -158,6 +158,7 @@ def test_paused_then_fallen_for_a_minute_the_page_stays_light_and_answers(
     page.close()
 
 
+@pytest.mark.slow  # about 72 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_two_tabs_have_their_own_trail_and_a_closed_tab_frees_its_simulation(
         browser, classroom, pages):
     # Two tabs render WebGL on the CPU (SwiftShader) side by side on two cores: smaller pages,

@@ -81,6 +81,7 @@ def page_text(page) -> str:
     return page.evaluate("document.body.innerText")
 
 
+@pytest.mark.slow  # about 41 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_pin_then_moving_the_trail_shows_both_eigenvalue_curves(browser, bench, pages):
     page, session = open_tab(browser, bench)
     wait_for(lambda: session.eigen_result is not None)
@@ -115,6 +116,7 @@ ARROW_VISIBLE = """name => new Promise(done => {
 """Resolves true once the page's scene node ``name`` is shown (its three.js ``visible``)."""
 
 
+@pytest.mark.slow  # about 34 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_a_50_n_push_shows_its_arrow_while_it_acts(browser, bench, pages):
     """Set 50 N for 2 s on the page, push, pause while the push acts (the arrow must stay
     until the push ends, however slowly the page renders): the page shows the arrow; after
@@ -156,6 +158,7 @@ def test_a_share_link_reopens_its_settings_and_shows_itself(browser, bench, page
     assert "trail%3D0.11%26" in link_value(page)
 
 
+@pytest.mark.slow  # about 19 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_the_csv_download_has_the_runs_columns(browser, bench, pages, tmp_path):
     page, session = open_tab(browser, bench)
     wait_for(lambda: len(session.views.record.rows) > 20, timeout=30.0)
@@ -169,6 +172,7 @@ def test_the_csv_download_has_the_runs_columns(browser, bench, pages, tmp_path):
     assert len(lines) > 20
 
 
+@pytest.mark.slow  # about 17 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_the_labels_fit_on_one_line(browser, bench, pages):
     """"Slow motion (x0.25)" and "Wind speed (m/s)" used to wrap mid-unit."""
     page, _ = open_tab(browser, bench)
@@ -185,6 +189,7 @@ def test_the_labels_fit_on_one_line(browser, bench, pages):
         assert 0 < lines < 1.5, (label, lines)
 
 
+@pytest.mark.slow  # about 37 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_the_screenshot_button_downloads_a_png_of_the_view(browser, bench, pages, tmp_path):
     page, _ = open_tab(browser, bench)
     open_folder(page, "Share and export", "Screenshot")

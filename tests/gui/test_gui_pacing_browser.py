@@ -55,6 +55,7 @@ def choose(page, label: str, option: str) -> None:
     page.get_by_role("option", name=option).dispatch_event("click")
 
 
+@pytest.mark.slow  # about 43 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_choosing_the_optimal_plan_rides_it_and_shows_w_prime(browser, time_trial, pages):
     page = open_page(browser, time_trial, viewport=(900, 700))
     session = wait_for(lambda: time_trial.sessions.session(max(time_trial.sessions.sessions))

@@ -88,6 +88,7 @@ def test_ten_tabs_each_run_their_own_simulation_and_trail():
         bench.stop()
 
 
+@pytest.mark.slow  # about 27 s (tabs opened and closed): CI runs it, `pytest -m slow`
 def test_a_closed_tab_frees_its_simulation_and_memory(bench):
     """Closing a tab stops its loop and drops its session; opening and closing 20 tabs after
     a warm-up leaves resident memory within 10 MB (issue 13). The server hands a closed
