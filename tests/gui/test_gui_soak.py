@@ -108,11 +108,13 @@ def open_tab(bench, tabs: list, client_of: dict) -> None:
     before = set(bench.sessions.sessions) | set(bench.sessions.refused)
     tab = TabClient(bench.url, open_timeout=OPEN_TIMEOUT)
     tabs.append(tab)
-    wait_until(lambda: set(bench.sessions.sessions) | set(bench.sessions.refused) != before,
-               "the server took the new tab")
+    def new_ids() -> set:
+        return (set(bench.sessions.sessions) | set(bench.sessions.refused)) - before
+
+    wait_until(new_ids, "the server took the new tab")
     refused = set(bench.sessions.refused) - before
     assert not refused, "the server was full for a tab opened after another was closed"
-    client_of[id(tab)] = (set(bench.sessions.sessions) - before).pop()
+    client_of[id(tab)] = new_ids().pop()
 
 
 def close_tab(tab: TabClient) -> None:
