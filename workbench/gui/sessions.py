@@ -162,7 +162,8 @@ class SessionManager:
         if full:
             with self._lock:
                 self.refused.add(client.client_id)
-            client.gui.add_markdown(FULL_MESSAGE.format(limit=self.max_sessions))
+            if client.client_id in self.server.get_clients():  # not closed while it waited
+                client.gui.add_markdown(FULL_MESSAGE.format(limit=self.max_sessions))
             return
         try:
             simulation = await asyncio.wrap_future(self._take_simulation())
@@ -170,6 +171,10 @@ class SessionManager:
             with self._lock:
                 self.sessions.pop(client.client_id, None)
             client.gui.add_markdown(f"### The simulation could not start\n\n{error}")
+            return
+        with self._lock:
+            gone = client.client_id not in self.sessions  # closed while its simulation came
+        if gone:
             return
         session = self.make_session(client, simulation)
         if not session.built:
