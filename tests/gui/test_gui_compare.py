@@ -7,6 +7,7 @@ websocket handshake) and the run's CSV. The browser sequences are in
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -23,7 +24,13 @@ from workbench.gui.geometry_view import geometry_caption, side_view
 from workbench.gui.plot_views import applies
 from workbench.gui.push_view import PushSize, push_arrow
 from workbench.gui.run_record import COLUMNS
-from workbench.gui.sharing import link_query, settings_events, settings_query, share_link
+from workbench.gui.sharing import (
+    link_query,
+    settings_events,
+    settings_query,
+    share_link,
+    split_model,
+)
 from workbench.gui.simulation import SELF_STABILITY, STEP_STEER, Settings, Simulation
 from workbench.gui.wind_view import wind_readout
 from workbench.model.edits import geometry_of
@@ -200,6 +207,39 @@ def test_a_tab_opened_with_a_link_starts_with_its_settings():
         wait_for(lambda: "trail%3D0.1%26" in session.views.sharing.link.value)
         tab.close()
     finally:
+        bench.stop()
+
+
+def test_a_link_carries_the_model_menus_bicycle_and_reopens_it():
+    """The link names the Model menu's entry (``model=benchmark``) before the settings; a
+    tab opened with it on a server started on road59 gets the benchmark bicycle with the
+    link's trail, head angle and speed (applied after the model's own geometry), and its own
+    link names the benchmark; a link naming a model not on the menu is one line naming the
+    field, and nothing of it is applied."""
+    wanted = Settings(trail=0.1, head_angle_deg=70.0, launch_speed=6.0)
+    link = share_link("http://127.0.0.1:8080", wanted, "benchmark")
+    assert split_model(link_query(link)) == ("benchmark", settings_query(wanted))
+    bench = Workbench(WorkbenchOptions(port=free_port(), model="road59", course=None,
+                                       publish_rate=20.0), plant_factory=LinearStandInPlant
+                      ).start()
+    tabs = []
+    try:
+        tabs.append(TabClient(f"{bench.url}/?{link_query(link)}"))
+        session = wait_for(lambda: next(iter(s for s in bench.sessions.sessions.values()
+                                             if s is not None), None))
+        wait_for(lambda: session.simulation.base_model.name == load_model("benchmark").name
+                 and session.simulation.settings.trail == 0.1
+                 and session.simulation.settings.head_angle_deg == 70.0
+                 and session.simulation.settings.launch_speed == 6.0)
+        wait_for(lambda: "model%3Dbenchmark%26" in session.views.sharing.link.value)
+        trail = session.simulation.settings.trail
+        assert not session.views.sharing.apply_query("model=moon&trail=0.07")
+        assert any("field 'model'" in error and "moon" in error for error in session.errors)
+        time.sleep(0.3)
+        assert session.simulation.settings.trail == trail
+    finally:
+        for tab in tabs:
+            tab.close()
         bench.stop()
 
 

@@ -10,7 +10,9 @@ the server sees that address's path in the websocket handshake. So the link is
 
 and on connect the server reads the handshake path of the tab (``handshake_path``) and
 applies its settings (``settings_events``) before the simulation's first step. The same
-query, ``?trail=0.1&head_angle_deg=72&...``, is what ``settings_query`` writes.
+query, ``?model=road59&scenario=...&trail=0.1&head_angle_deg=72&...``, is what
+``settings_query`` writes: the Model menu's entry first (chosen on the menu when it is not
+the page's, ``ModelMenu.choose``), then every setting, applied after the model's own.
 
 viser 1.1.1 has no public way to that path: a ``ClientHandle`` offers ``client_id``,
 ``scene``, ``gui``, ``camera`` and ``local_storage``, none of which carries the tab's address
@@ -43,23 +45,36 @@ from .simulation import LIMITS, Settings
 SHARED_FIELDS = ("scenario",) + tuple(LIMITS)
 """The settings a link carries, in the order they are applied (the scenario first)."""
 
+MODEL_FIELD = "model"
+"""The link's Model menu entry (``workbench.gui.model_menu``), applied before the settings."""
+
 SCREENSHOT_MAX = (1080, 1920)
 """Largest screenshot (height, width in px); otherwise the size of the tab's 3D view (viser
 asks for no more than the browser shows)."""
 
 
-def settings_query(settings: Settings) -> str:
-    """``scenario=...&trail=0.08&...``: every shared setting, numbers as ``%g`` (SI units,
-    degrees in the ``_deg`` fields)."""
-    pairs = [("scenario", settings.scenario)]
+def settings_query(settings: Settings, model: str | None = None) -> str:
+    """``model=...&scenario=...&trail=0.08&...``: the Model menu's entry (when given) and
+    every shared setting, numbers as ``%g`` (SI units, degrees in the ``_deg`` fields)."""
+    pairs = [] if model is None else [(MODEL_FIELD, model)]
+    pairs += [("scenario", settings.scenario)]
     pairs += [(name, f"{float(getattr(settings, name)):.10g}") for name in LIMITS]
     return urlencode(pairs)
 
 
-def settings_events(query: str, settings: Settings) -> list[SetValue]:
+def split_model(query: str) -> tuple[str | None, str]:
+    """(the query's Model menu entry or None, the query without it)."""
+    pairs = parse_qsl(query.lstrip("?"), keep_blank_values=True)
+    models = [value for name, value in pairs if name == MODEL_FIELD]
+    return (models[-1] if models else None,
+            urlencode([(name, value) for name, value in pairs if name != MODEL_FIELD]))
+
+
+def settings_events(query: str, settings: Settings, *, every: bool = False) -> list[SetValue]:
     """The ``SetValue`` events that turn ``settings`` into the query's (only the fields that
-    differ), checked first: ModelError naming the field for an unknown one or a value
-    outside its slider's range, and then nothing is applied."""
+    differ, or ``every`` field the query names: after a model change, which sets the
+    geometry sliders to the new model's), checked first: ModelError naming the field for an
+    unknown one or a value outside its slider's range, and then nothing is applied."""
     values = dict(parse_qsl(query.lstrip("?"), keep_blank_values=True))
     unknown = sorted(set(values) - set(SHARED_FIELDS))
     if unknown:
@@ -70,14 +85,16 @@ def settings_events(query: str, settings: Settings) -> list[SetValue]:
         if name in values:
             checked = checked.with_value(name, values[name])
     return [SetValue(name, getattr(checked, name)) for name in SHARED_FIELDS
-            if name in values and getattr(checked, name) != getattr(settings, name)]
+            if name in values and (every or getattr(checked, name) != getattr(settings, name))]
 
 
-def share_link(page_url: str, settings: Settings) -> str:
-    """The link to ``page_url`` (``http://host:port``) that reopens ``settings``."""
+def share_link(page_url: str, settings: Settings, model: str | None = None) -> str:
+    """The link to ``page_url`` (``http://host:port``) that reopens ``settings`` on the Model
+    menu's entry ``model`` (None: the server's own bicycle)."""
     base = page_url.rstrip("/")
     socket = base.replace("https://", "wss://").replace("http://", "ws://")
-    return f"{base}/?websocket={quote(f'{socket}/?{settings_query(settings)}', safe='')}"
+    query = settings_query(settings, model)
+    return f"{base}/?websocket={quote(f'{socket}/?{query}', safe='')}"
 
 
 def link_query(link: str) -> str:
@@ -140,13 +157,18 @@ class Sharing:
 
     def __init__(self, gui: viser.GuiApi, record: RunRecord, *,
                  settings: Callable[[], Settings], post: Callable[[SetValue], None],
-                 on_error: Callable[[str], None], order: float | None = None) -> None:
+                 on_error: Callable[[str], None], order: float | None = None,
+                 model_label: Callable[[], str | None] = lambda: None,
+                 choose_model: Callable[[str], object | None] = lambda label: None) -> None:
         self.record = record
         self.settings = settings
         self.post = post
+        self.model_label = model_label
+        self.choose_model = choose_model
         self.on_error = on_error
         self.page_url = "http://127.0.0.1:8080"
-        self.shown_settings: Settings | None = None
+        self.shown_settings: tuple[Settings, str | None] | None = None
+        """The settings and Model menu entry the link shows."""
         self.downloads = 0
         self.server: viser.ViserServer | None = None
         self.presenter_tabs = 0
@@ -196,11 +218,17 @@ class Sharing:
             self.refused_links += 1
 
     def apply_query(self, query: str) -> bool:
-        """Post the query's settings (False and the error said if any is refused)."""
+        """Choose the query's model on the Model menu (if it names another one), then post
+        its settings (False and the error said if any is refused, and then nothing is
+        applied)."""
+        label, rest = split_model(query)
+        change = label is not None and label != self.model_label()
         try:
-            events = settings_events(query, self.settings())
+            events = settings_events(rest, self.settings(), every=change)
         except ModelError as error:
             self.on_error(str(error))
+            return False
+        if change and self.choose_model(label) is None:  # refused: the menu said why
             return False
         for event in events:
             self.post(event)
@@ -210,15 +238,17 @@ class Sharing:
         """A link pasted into the field: apply its settings if it is not the one shown."""
         value = self.link.value
         if self.shown_settings is not None and value == share_link(self.page_url,
-                                                                   self.shown_settings):
+                                                                   *self.shown_settings):
             return
         self.apply_query(link_query(value))
 
     def frame(self, settings: Settings) -> None:
         """Keep the link up to date (on viser's event loop; sent only when it changes)."""
-        if settings is not self.shown_settings:
-            self.shown_settings = settings
-            link = share_link(self.page_url, settings)
+        shown = (settings, self.model_label())
+        if self.shown_settings is None or shown[0] is not self.shown_settings[0] or \
+                shown[1] != self.shown_settings[1]:
+            self.shown_settings = shown
+            link = share_link(self.page_url, *shown)
             if self.link.value != link:
                 self.link.value = link
 

@@ -56,7 +56,10 @@ class Views:
         below = controls.readouts.order
         self.wind = WindView(gui, scene, order=below - 0.3)
         self.sharing = Sharing(gui, self.record, settings=lambda: session.simulation.settings,
-                               post=session.events.post, on_error=on_error, order=below - 0.2)
+                               post=session.events.post, on_error=on_error, order=below - 0.2,
+                               model_label=lambda: session.model_menu.label_of(
+                                   session.linear_model or session.simulation.base_model),
+                               choose_model=session.model_menu.choose)
         self.drawn_geometry: tuple[float, ...] | None = None
         self._live: tuple[Any, frozenset[str]] | None = None
         with session.plots_panel.add_tab("Design"):
