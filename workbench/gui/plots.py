@@ -138,6 +138,11 @@ def band_column(speeds: np.ndarray, stable: tuple[float, float] | None, top: flo
     return grid, band
 
 
+SPEED_MARKER_STEP = 0.2
+"""m/s the current speed must move before the eigenvalue plot's marker is redrawn (2 % of the
+plot's 0-10 m/s; the readout shows the speed itself)."""
+
+
 class EigenPlot:
     """Real parts of the eigenvalues against speed, with weave, capsize and current speeds
     marked as points on the zero line (Meijaard 2007, Fig. 3), the self-stable band shaded,
@@ -225,8 +230,11 @@ class EigenPlot:
         self.flush()
 
     def set_speed(self, speed: float) -> None:
-        """Move the current-speed marker (sent when it moved by more than 0.05 m/s)."""
-        if abs(speed - self.speed) > 0.05:
+        """Move the current-speed marker, sent when it moved by more than
+        ``SPEED_MARKER_STEP``: each move resends the plot's every column (about 18 KiB for
+        205 speeds; uPlot has no update of one series), which a changing speed did every
+        0.05 m/s."""
+        if abs(speed - self.speed) > SPEED_MARKER_STEP:
             self.speed = speed
             self.flush()
 
