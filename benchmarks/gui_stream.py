@@ -8,7 +8,11 @@ measures over a window, per scenario and per number of tabs (1 and 4):
 - the simulation rate of each session (simulated seconds per wall second; 1.0 is real time),
 - the frame rate each session published (target >= 30 Hz),
 - the bytes per second each client received,
-- with one tab, the time from a trail change to its eigenvalue sweep (target 100 ms).
+- with one tab, the time from a trail change to its eigenvalue sweep (target 100 ms),
+- stutter: the gaps between the messages each tab received (median, 95th percentile and
+  longest, ms; at 30 Hz an even stream has 33 ms gaps), and how evenly simulated time
+  advanced, sampled every 0.1 s (coefficient of variation of the advance; 0 is even, a
+  simulation that stalls and catches up shows as a large one).
 
 Baseline measured in the same run: the plant stepping alone at full speed, so the ratios say
 how much of the machine the workbench leaves unused at real time. ``--one-core`` pins the
@@ -69,6 +73,7 @@ class StreamClient:
     def __init__(self, url: str) -> None:
         self.messages = 0
         self.bytes = 0
+        self.arrivals: list[float] = []
         self._stop = threading.Event()
         self._socket = connect(url, subprotocols=[f"viser-v{viser.__version__}"],
                                max_size=None)
@@ -86,6 +91,7 @@ class StreamClient:
                 return
             self.messages += 1
             self.bytes += len(data)
+            self.arrivals.append(time.perf_counter())
 
     def close(self) -> None:
         self._stop.set()
@@ -110,10 +116,32 @@ def eigen_latencies(session: Session, changes: int = 10) -> list[float]:
     return latencies
 
 
+def gaps_ms(arrivals: list[float], start: float, end: float) -> list[float]:
+    """Milliseconds between the messages that arrived in [start, end]."""
+    times = [t for t in arrivals if start <= t <= end]
+    return [1e3 * (b - a) for a, b in zip(times, times[1:])]
+
+
+def percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(q * len(ordered)))] if ordered else math.nan
+
+
+def evenness(advances: list[float]) -> float:
+    """Coefficient of variation of the simulated time advanced per sampling interval."""
+    if len(advances) < 2:
+        return math.nan
+    mean = sum(advances) / len(advances)
+    spread = math.sqrt(sum((a - mean) ** 2 for a in advances) / (len(advances) - 1))
+    return spread / mean if mean > 0 else math.inf
+
+
 def measure(model: str, scenario: str, tabs: int, seconds: float, publish_rate: float,
-            latencies: bool) -> tuple[list[float], list[float], list[float], list[float]]:
-    """Per session: simulation rates, frame rates, kB/s received, and eigen latencies (ms,
-    first session, when asked)."""
+            latencies: bool) -> tuple[list[float], list[float], list[float], list[float],
+                                      list[float], list[float]]:
+    """Per session: simulation rates, frame rates, kB/s received, eigen latencies (ms,
+    first session, when asked), the message gaps of every tab (ms) and each session's
+    unevenness of simulated time (``evenness``)."""
     bench = Workbench(WorkbenchOptions(port=free_port(), model=model, scenario=scenario,
                                        publish_rate=publish_rate, max_sessions=tabs)).start()
     clients = [StreamClient(bench.url.replace("http://", "ws://")) for _ in range(tabs)]
@@ -128,8 +156,14 @@ def measure(model: str, scenario: str, tabs: int, seconds: float, publish_rate: 
         frames = [s.loop.frames_published for s in sessions]
         received = [c.bytes for c in clients]
         start = time.perf_counter()
-        time.sleep(seconds)
+        samples = [[s.simulation.time] for s in sessions]
+        while time.perf_counter() - start < seconds:
+            time.sleep(0.1)
+            for series, s in zip(samples, sessions):
+                series.append(s.simulation.time)
         wall = time.perf_counter() - start
+        gaps = [g for c in clients for g in gaps_ms(c.arrivals, start, start + wall)]
+        uneven = [evenness([b - a for a, b in zip(series, series[1:])]) for series in samples]
         sim_rates = [(s.simulation.time - t) / wall for s, t in zip(sessions, sims)]
         frame_rates = [(s.loop.frames_published - f) / wall for s, f in zip(sessions, frames)]
         kbytes = [(c.bytes - b) / wall / 1024 for c, b in zip(clients, received)]
@@ -141,7 +175,7 @@ def measure(model: str, scenario: str, tabs: int, seconds: float, publish_rate: 
         bench.stop()
     if statuses != {"running"}:
         print(f"  (statuses during the window: {sorted(statuses)})")
-    return sim_rates, frame_rates, kbytes, eigen
+    return sim_rates, frame_rates, kbytes, eigen, gaps, uneven
 
 
 def main() -> int:
@@ -163,14 +197,19 @@ def main() -> int:
     worst = math.inf
     for scenario in args.scenarios:
         for tabs in args.tabs:
-            sim, fps, kbs, eigen = measure(args.model, scenario, tabs, args.seconds,
-                                           args.publish_rate, latencies=tabs == 1)
+            sim, fps, kbs, eigen, gaps, uneven = measure(
+                args.model, scenario, tabs, args.seconds, args.publish_rate,
+                latencies=tabs == 1)
             worst = min(worst, min(sim, default=0.0))
             print(f"{scenario:15s} {tabs} tab(s): simulated / wall "
                   f"{' '.join(f'{r:.2f}' for r in sim)}; frames/s "
                   f"{' '.join(f'{r:.0f}' for r in fps)}; kB/s per tab "
                   f"{' '.join(f'{r:.0f}' for r in kbs)}; ratio to the bare plant "
                   f"{min(sim, default=0.0) / baseline:.3f}")
+            print(f"  stutter: message gaps median {percentile(gaps, 0.5):.0f} ms, 95 % "
+                  f"{percentile(gaps, 0.95):.0f} ms, longest {max(gaps, default=math.nan):.0f}"
+                  f" ms; simulated time per 0.1 s, coefficient of variation "
+                  f"{' '.join(f'{u:.2f}' for u in uneven)}")
             if eigen:
                 print(f"  eigenvalue plot after a trail change: median "
                       f"{sorted(eigen)[len(eigen) // 2]:.0f} ms, max {max(eigen):.0f} ms "
