@@ -153,9 +153,10 @@ def test_a_share_link_reopens_its_settings_and_shows_itself(browser, bench, page
     wait_for(lambda: (session.simulation.settings.trail, session.simulation.settings.head_angle_deg,
                       session.simulation.settings.launch_speed) == (0.11, 70.0, 6.0), timeout=30.0)
     open_folder(page, "Share and export", "Download CSV")
-    wait_for(lambda: link_value(page) == share_link(bench.url, session.simulation.settings),
-             timeout=30.0)
-    assert "trail%3D0.11%26" in link_value(page)
+    model = session.views.sharing.model_label()  # the Model menu's entry leads the link
+    wait_for(lambda: link_value(page) == share_link(bench.url, session.simulation.settings,
+                                                    model), timeout=30.0)
+    assert "trail%3D0.11%26" in link_value(page) and f"model%3D{model}%26" in link_value(page)
 
 
 @pytest.mark.slow  # about 19 s (a browser sequence): CI runs it, `pytest -m slow`
