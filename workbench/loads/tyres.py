@@ -28,6 +28,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
 from ..components.tyre import (
     TyreForces,
     TyreParameters,
@@ -35,16 +37,16 @@ from ..components.tyre import (
     tyre_forces,
     tyres_from_model_sections,
 )
+from ..components.tyre_kernel import forces_record, parameter_array
+from .tyre_kernel import LATERAL_SLIP, TOUCHING, empty_outputs, tyre_pair
+
+WHEELS = ("rear", "front")
+
 
 def _dot(a: Sequence[float], b: Sequence[float]) -> float:
     """a . b of two 3-vectors as Python floats (numpy costs microseconds a call on 3
     elements; its OpenBLAS dot fuses multiply-adds, so the two differ in the last bit)."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _cross(a: Sequence[float], b: Sequence[float]) -> list[float]:
-    """a x b of two 3-vectors as Python floats."""
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 class TyreContactLoad:
@@ -79,6 +81,7 @@ class TyreContactLoad:
         self._spin_mass: dict[str, float] = {}
         self.static_lateral_load = static_lateral_load
         self._static_load: dict[str, float | None] = {}
+        self._arrays: tuple[Any, ...] | None = None
 
     def static_loads(self, plant: Any) -> dict[str, float | None]:
         """{"rear": N, "front": N}: the static wheel loads from the benchmark's mass
@@ -164,55 +167,35 @@ class TyreContactLoad:
         force F_x f + F_y l + F_z n at p + e (e = a_f f + a_l l, the rolling-resistance and
         camber offsets), the aligning moment as the torque M_z n (one wrench a wheel);
         powers: rolling F . (omega x e), slip F . v - F_z v_n plus the aligning moment's
-        M_z n . omega, vertical F_z v_n (v the material contact velocity, v_n = v . n). The 3-vectors are Python floats: for two wheels that is a
-        fraction of the cost of numpy's per-call overhead on 3-element arrays.
+        M_z n . omega, vertical F_z v_n (v the material contact velocity, v_n = v . n). Both
+        wheels in one compiled call (``tyre_kernel.tyre_pair``, the same operations in the
+        same order as ``tyre_forces`` on floats) on the plant's contact rows
+        (``wheel_contact_array``); the wrenches go to ``apply_origin_wrench``.
         """
-        total_power = 0.0
-        rolling_power = slip_power = vertical_power = 0.0
-        spin_mass = self._spin_masses(plant)
-        static_load = self.static_loads(plant)
-        radii = plant.wheel_radius
-        for contact in plant.wheel_contact_values():
-            wheel = contact.wheel
-            radius = radii[wheel]
-            vx, vy, vz = contact.contact_velocity
-            f0, f1, f2 = contact.forward
-            l0, l1, l2 = contact.lateral
-            n0, n1, n2 = contact.normal
-            slip_forward = vx * f0 + vy * f1 + vz * f2
-            travel = contact.spin_rate * radius + slip_forward
-            v_lateral = vx * l0 + vy * l1 + vz * l2
-            normal_velocity = vx * n0 + vy * n1 + vz * n2
-            forces = tyre_forces(self.parameters[wheel], self.states[wheel],
-                                 v_forward=travel, v_lateral=v_lateral,
-                                 slip_velocity_forward=slip_forward, camber=contact.camber,
-                                 penetration=contact.penetration,
-                                 penetration_rate=-normal_velocity, wheel_radius=radius,
-                                 spin_sign=math.tanh(travel / 0.1), dt=dt,
-                                 slip_mass=spin_mass[wheel],
-                                 spin_torque=plant.wheel_spin_torque(wheel),
-                                 static_load=static_load[wheel])
-            self.forces[wheel] = forces
-            self.lateral_slip_velocity[wheel] = v_lateral
-            fz = forces.vertical_force
-            if fz <= 0.0:
+        arrays = self._arrays
+        if arrays is None or arrays[0] is not self.parameters["rear"] or (
+                arrays[1] is not self.parameters["front"]):
+            arrays = self._arrays = self._kernel_arrays(plant)
+        _, _, parameters, radii, slip_masses, static_loads, lags, spin, forces, wrenches, \
+            outputs = arrays
+        rear, front = self.states["rear"], self.states["front"]
+        lags[0, 0], lags[0, 1] = rear.slip_force, rear.slip_aligning_moment
+        lags[1, 0], lags[1, 1] = front.slip_force, front.slip_aligning_moment
+        spin[0] = plant.wheel_spin_torque("rear")
+        spin[1] = plant.wheel_spin_torque("front")
+        tyre_pair(plant.wheel_contact_array(), radii, parameters, lags, slip_masses, spin,
+                  static_loads, dt, forces, wrenches, outputs)
+        (rear.slip_force, rear.slip_aligning_moment), (
+            front.slip_force, front.slip_aligning_moment) = lags.tolist()
+        total_power = rolling_power = slip_power = vertical_power = 0.0
+        for wheel, values, wrench, out in zip(WHEELS, forces.tolist(), wrenches.tolist(),
+                                              outputs.tolist()):
+            self.forces[wheel] = forces_record(values)
+            self.lateral_slip_velocity[wheel] = out[LATERAL_SLIP]
+            if out[TOUCHING] == 0.0:
                 continue
-            fx, fy = forces.longitudinal_force, forces.lateral_force
-            a_f, a_l = forces.application_forward, forces.application_lateral
-            force = (fx * f0 + fy * l0 + fz * n0, fx * f1 + fy * l1 + fz * n1,
-                     fx * f2 + fy * l2 + fz * n2)
-            offset = (a_f * f0 + a_l * l0, a_f * f1 + a_l * l1, a_f * f2 + a_l * l2)
-            c0, c1, c2 = contact.point
-            point = [c0 + offset[0], c1 + offset[1], c2 + offset[2]]
-            # Aligning moment M_z n as a torque (the couple of two forces +-c, arm f apart,
-            # c = (M_z / arm) l, that the load applied before: arm f x c = M_z n).
-            mz = forces.aligning_moment
-            plant.apply_body_wrench(contact.body, force, point, (mz * n0, mz * n1, mz * n2))
-            omega = contact.angular_velocity
-            rolling = _dot(force, _cross(omega, offset))
-            slip = (force[0] * vx + force[1] * vy + force[2] * vz) - fz * normal_velocity
-            vertical = fz * normal_velocity
-            couple_power = mz * (omega[0] * n0 + omega[1] * n1 + omega[2] * n2)
+            plant.apply_origin_wrench(f"{wheel}_wheel", *wrench)
+            rolling, slip, vertical, couple_power = out[:4]
             rolling_power += rolling
             slip_power += slip + couple_power
             vertical_power += vertical
@@ -220,3 +203,18 @@ class TyreContactLoad:
         self.power = total_power
         self.power_parts = {"rolling": rolling_power, "slip": slip_power,
                             "vertical": vertical_power}
+
+    def _kernel_arrays(self, plant: Any) -> tuple[Any, ...]:
+        """The parameters and buffers of ``tyre_kernel.tyre_pair`` (rear row, front row),
+        kept while ``parameters`` holds the same two objects: (rear and front parameters,
+        parameter rows, radii, spin masses, static loads (NaN for none), lag states, spin
+        torques, forces, wrenches, outputs)."""
+        rear, front = self.parameters["rear"], self.parameters["front"]
+        spin_mass = self._spin_masses(plant)
+        static_load = self.static_loads(plant)
+        return (rear, front, np.array([parameter_array(rear), parameter_array(front)]),
+                np.array([plant.wheel_radius[w] for w in WHEELS]),
+                np.array([spin_mass[w] for w in WHEELS]),
+                np.array([math.nan if static_load[w] is None else static_load[w]
+                          for w in WHEELS]),
+                np.zeros((2, 2)), np.zeros(2), *empty_outputs())

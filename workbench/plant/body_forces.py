@@ -91,6 +91,26 @@ class PendingWrenches:
         wrench[4] += fy
         wrench[5] += fz
 
+    def add_about_origin(self, node_name: str, jacobian: NDArray[np.float64],
+                         dofs: NDArray[np.int64], mx: float, my: float, mz: float,
+                         fx: float, fy: float, fz: float) -> None:
+        """Add the wrench (M about the node's origin, F through it; world axes): M += M,
+        F += F (``add`` with the moment r x f + t already summed)."""
+        entry = self.nodes.get(node_name)
+        if entry is None or entry[0] is not jacobian:
+            if entry is not None:
+                self.flush()
+            entry = self.nodes[node_name] = (jacobian, dofs, [0.0] * 6)
+            if node_name not in self._dof_sets:
+                self._dof_sets[node_name] = frozenset(dofs.tolist())
+        wrench = entry[2]
+        wrench[0] += mx
+        wrench[1] += my
+        wrench[2] += mz
+        wrench[3] += fx
+        wrench[4] += fy
+        wrench[5] += fz
+
     def touches(self, dof: int) -> bool:
         """Whether a pending wrench acts on skeleton dof ``dof``."""
         sets = self._dof_sets

@@ -82,6 +82,21 @@ class PlantForces:
         self._wrenches.add(node_name, jacobian, dofs, px - ox, py - oy, pz - oz, fx, fy, fz,
                            tx, ty, tz)
 
+    def apply_origin_wrench(self, body_name: str, mx: float, my: float, mz: float,
+                            fx: float, fy: float, fz: float) -> None:
+        """Apply a wrench on a body for the coming step given about its body node's origin
+        (world axes): the torque M about the origin and the force F through it, generalised
+        force J_w^T M + J_v^T F (``apply_body_wrench`` with r x f + m already summed: the
+        tyre load's compiled wrenches, ``loads.tyre_kernel``)."""
+        if not math.isfinite(mx * mx + my * my + mz * mz + fx * fx + fy * fy + fz * fz):
+            raise ModelError("force and torque must be finite", field="force",
+                             value=[fx, fy, fz, mx, my, mz])
+        node_name = self.built.body_node.get(body_name)
+        if node_name is None:
+            self._node_of(body_name)  # ModelError naming the unknown body
+        jacobian, dofs = self._world_jacobian(node_name)
+        self._wrenches.add_about_origin(node_name, jacobian, dofs, mx, my, mz, fx, fy, fz)
+
     def apply_joint_torque(self, joint: str, torque: float) -> None:
         """Apply a torque (N m) at a joint ("steer", "rear_hub", "front_hub", "crank", or a
         flex dof, see ``joints``) for the coming step, acting on the child body with the

@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..core.errors import ModelError
 from .body_forces import body_twist, three_floats
 from .contact import CONTACT_ITERATIONS, ContactValues, WheelContact
+from .contact_kernel import WIDTH, flat_contacts
 from .initial_state import heading_vector
 from .road_surface import FlatRoad
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
@@ -280,7 +281,11 @@ class PlantReadouts:
         key = ("ground_point", wheel)
         point = cache.get(key)
         if point is None:
-            point = cache[key] = self._rim_contact(wheel)[0]
+            if isinstance(self.road, FlatRoad):
+                point = tuple(self.wheel_contact_array()[WHEELS.index(wheel), 0:3].tolist())
+            else:
+                point = self._rim_contact(wheel)[0]
+            cache[key] = point
         return point
 
     @property
@@ -362,9 +367,39 @@ class PlantReadouts:
         step (the per-step readers' form; the list is shared, do not modify it)."""
         if self._values_cache[0] == self._version:
             return self._values_cache[1]
-        values = [self._wheel_contact(wheel) for wheel in WHEELS]
+        if isinstance(self.road, FlatRoad):
+            values = [ContactValues(wheel, tuple(row[0:3]), tuple(row[3:6]),
+                                    tuple(row[6:9]), tuple(row[9:12]), tuple(row[12:15]),
+                                    row[15], row[16], row[17], f"{wheel}_wheel",
+                                    tuple(row[18:21]))
+                      for wheel, row in zip(WHEELS, self.wheel_contact_array().tolist())]
+        else:
+            values = [self._wheel_contact(wheel) for wheel in WHEELS]
         self._values_cache = (self._version, values)
         return values
+
+    def wheel_contact_array(self) -> NDArray[np.float64]:
+        """The wheels' contacts as one array, a row a wheel (rear, front), its columns
+        ``contact_kernel``'s (point, normal, forward, lateral, contact velocity, spin rate,
+        camber, penetration, angular velocity, centre), computed once per step: on a flat
+        road in one compiled call (``contact_kernel.flat_contacts``), else from
+        ``wheel_contact_values`` (the array is shared, do not modify it)."""
+        cache = self._step_cache()
+        rows = cache.get("contact_array")
+        if rows is None:
+            rows = cache["contact_array"] = np.empty((2, WIDTH))
+            road = self.road
+            if isinstance(road, FlatRoad):
+                flat_contacts(self._pose("rear_wheel"), *self._world_jacobian("rear_wheel"),
+                              self._pose("front_wheel"), *self._world_jacobian("front_wheel"),
+                              self.velocities(), self.wheel_radius["rear"],
+                              self.wheel_radius["front"], road.elevation, rows)
+            else:
+                for row, c in zip(rows, self.wheel_contact_values()):
+                    row[:] = (*c.point, *c.normal, *c.forward, *c.lateral,
+                              *c.contact_velocity, c.spin_rate, c.camber, c.penetration,
+                              *c.angular_velocity, *self._rim_contact(c.wheel)[3])
+        return rows
 
     def _rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
         """(contact point p, road normal n, axis a, centre c) of a wheel as floats: the rim
