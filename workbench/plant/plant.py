@@ -37,6 +37,7 @@ from ..core.errors import ModelError
 from ..model.files import Model, load_model
 from .body_forces import PendingWrenches
 from .body_reads import BodyReads
+from .chain_poses import ChainPoses
 from .constraints import BAUMGARTE_RATE, WHEELS, Constraint, RollingContacts, Transmission
 from .dynamics import PlantDynamics
 from .forces import PlantForces
@@ -148,6 +149,11 @@ class BicyclePlant(PlantForces, PlantReadouts):
             self.transmission = Transmission(self.n, self.dof["rear_hub"], self.dof["crank"],
                                              lambda: self.gear_ratio)
         self._version = 0
+        self.chain = ChainPoses(self.skeleton)
+        """Every body node's pose from q in one compiled call (``chain_poses``; used for
+        the poses when ``chain.exact``)."""
+        self._node_index = {name: record.node.getIndexInSkeleton()
+                            for name, record in self.built.nodes.items()}
         self.body_reads: BodyReads | None = None
         """Every body node's pose and Jacobian read once a state, with the mass matrix from
         them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""

@@ -23,6 +23,7 @@ from .state import COORDINATES, PlantState
 
 if TYPE_CHECKING:
     from .body_forces import PendingWrenches
+    from .chain_poses import ChainPoses
     from .constraints import RollingContacts
     from .dynamics import PlantDynamics
     from .road_surface import RoadSurface
@@ -59,6 +60,8 @@ class PlantReadouts:
     _values_cache: tuple[int, list[ContactValues]]
     _crank_angle: float
     _wrenches: "PendingWrenches"
+    chain: "ChainPoses"
+    _node_index: dict[str, int]
 
     def _node_of(self, body_name: str) -> dart.dynamics.BodyNode:
         node_name = self.built.body_node.get(body_name)
@@ -78,11 +81,20 @@ class PlantReadouts:
 
     def _pose(self, node_name: str) -> NDArray[np.float64]:
         """4 x 4 world pose of a body node at the current step, cached until the state
-        changes (the state changes only through ``reset`` and ``step``)."""
+        changes (the state changes only through ``reset`` and ``step``): every node's from
+        the positions in one compiled call (``chain_poses``, DART's to rounding) where the
+        skeleton's joints allow, else DART's ``getTransform``."""
         cache = self._step_cache()
         pose = cache.get(node_name)
         if pose is None:
-            pose = self.built.nodes[node_name].node.getTransform().matrix()
+            chain = self.chain
+            if chain.exact:
+                poses = cache.get("poses")
+                if poses is None:
+                    poses = cache["poses"] = chain.poses(self.positions())
+                pose = poses[self._node_index[node_name]]
+            else:
+                pose = self.built.nodes[node_name].node.getTransform().matrix()
             cache[node_name] = pose
         return pose
 

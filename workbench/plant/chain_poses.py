@@ -1,0 +1,170 @@
+"""Body node poses from the generalised positions in one compiled call (numba), instead of a
+DART ``getTransform`` a node (each wraps an Isometry3 for Python: 5-17 us on this machine).
+
+DART places a child node at T = T_parent T_offset T_joint(q) T_child^-1 (T_offset and
+T_child the joint's fixed transforms from the parent and to the child node), with
+T_joint of a free joint [exp([r]x), x] for q = (r, x) (rotation vector r, Rodrigues'
+formula exp([r]x) = I + sin t / t [r]x + (1 - cos t) / t^2 [r]x^2, t = |r|), of a revolute
+joint the rotation by q about its axis a, R = cos q I + sin q [a]x + (1 - cos q) a a^T, of a
+universal joint the rotation about its first axis then about its second (e.g. Lynch and
+Park, Modern Robotics, 2017, §3.2.3 and §4.1). The poses equal DART's to rounding (~1e-16;
+``ChainPoses`` checks them against DART's when built, at a turned configuration, and is not
+used when they differ by more than ``EXACT_POSE``: another joint type, say).
+"""
+
+from __future__ import annotations
+
+import math
+
+import dartpy as dart
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+FREE, REVOLUTE, UNIVERSAL, BALL = 0, 1, 2, 3
+"""Joint kinds of ``chain_poses``."""
+EXACT_POSE = 1e-12
+"""Largest difference (m, or of a rotation entry) from DART's poses for which the compiled
+poses stand in for them."""
+JOINT_KINDS = {"FreeJoint": FREE, "RevoluteJoint": REVOLUTE, "UniversalJoint": UNIVERSAL,
+               "BallJoint": BALL}
+
+
+@njit(cache=True)
+def _axis_rotation(ax: float, ay: float, az: float, angle: float,
+                   out: NDArray[np.float64]) -> None:
+    """``out`` (3 x 3) <- the rotation by ``angle`` about the unit axis a (module docstring;
+    a rotation vector angle * a for Rodrigues' formula)."""
+    c, s = math.cos(angle), math.sin(angle)
+    v = 1.0 - c
+    out[0, 0] = c + v * ax * ax
+    out[0, 1] = v * ax * ay - s * az
+    out[0, 2] = v * ax * az + s * ay
+    out[1, 0] = v * ay * ax + s * az
+    out[1, 1] = c + v * ay * ay
+    out[1, 2] = v * ay * az - s * ax
+    out[2, 0] = v * az * ax - s * ay
+    out[2, 1] = v * az * ay + s * ax
+    out[2, 2] = c + v * az * az
+
+
+@njit(cache=True)
+def _vector_rotation(x: float, y: float, z: float, out: NDArray[np.float64]) -> None:
+    """``out`` (3 x 3) <- exp([r]x) of the rotation vector r = (x, y, z) (Rodrigues; its
+    series to second order below |r| = 1e-8, where the rest is below rounding)."""
+    angle = math.sqrt(x * x + y * y + z * z)
+    if angle < 1e-8:
+        out[0, 0] = 1.0 - 0.5 * (y * y + z * z)
+        out[0, 1] = -z + 0.5 * x * y
+        out[0, 2] = y + 0.5 * x * z
+        out[1, 0] = z + 0.5 * x * y
+        out[1, 1] = 1.0 - 0.5 * (x * x + z * z)
+        out[1, 2] = -x + 0.5 * y * z
+        out[2, 0] = -y + 0.5 * x * z
+        out[2, 1] = x + 0.5 * y * z
+        out[2, 2] = 1.0 - 0.5 * (x * x + y * y)
+        return
+    _axis_rotation(x / angle, y / angle, z / angle, angle, out)
+
+
+@njit(cache=True)
+def _multiply(a: NDArray[np.float64], b: NDArray[np.float64],
+              out: NDArray[np.float64]) -> None:
+    """``out`` <- a b for square matrices (``out`` neither of them)."""
+    n = a.shape[0]
+    for i in range(n):
+        for j in range(n):
+            total = 0.0
+            for k in range(n):
+                total += a[i, k] * b[k, j]
+            out[i, j] = total
+
+
+@njit(cache=True)
+def chain_poses(q: NDArray[np.float64], parents: NDArray[np.int64],
+                kinds: NDArray[np.int64], first_dofs: NDArray[np.int64],
+                axes: NDArray[np.float64], offsets: NDArray[np.float64],
+                child_inverses: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+    """``out[k]`` (4 x 4) <- the world pose of node k, T_parent T_offset T_joint T_child^-1
+    (module docstring), for nodes in tree order (``parents[k] < k``, -1 for the root; a free
+    joint's parent is the world); ``axes[k]`` the joint's two axes (universal) or its axis
+    (first row; revolute), its dofs from ``first_dofs[k]`` in the skeleton's order."""
+    joint = np.zeros((4, 4))
+    rotation = np.empty((3, 3))
+    first = np.empty((3, 3))
+    second = np.empty((3, 3))
+    left = np.empty((4, 4))
+    step = np.empty((4, 4))
+    for k in range(parents.shape[0]):
+        d = first_dofs[k]
+        kind = kinds[k]
+        joint[0, 3] = joint[1, 3] = joint[2, 3] = 0.0
+        joint[3, 3] = 1.0
+        if kind == FREE or kind == BALL:
+            _vector_rotation(q[d], q[d + 1], q[d + 2], rotation)
+            if kind == FREE:
+                joint[0, 3], joint[1, 3], joint[2, 3] = q[d + 3], q[d + 4], q[d + 5]
+        elif kind == REVOLUTE:
+            _axis_rotation(axes[k, 0, 0], axes[k, 0, 1], axes[k, 0, 2], q[d], rotation)
+        else:
+            _axis_rotation(axes[k, 0, 0], axes[k, 0, 1], axes[k, 0, 2], q[d], first)
+            _axis_rotation(axes[k, 1, 0], axes[k, 1, 1], axes[k, 1, 2], q[d + 1], second)
+            _multiply(first, second, rotation)
+        for a in range(3):
+            for b in range(3):
+                joint[a, b] = rotation[a, b]
+        _multiply(offsets[k], joint, left)
+        if parents[k] < 0:
+            _multiply(left, child_inverses[k], out[k])
+        else:
+            _multiply(left, child_inverses[k], step)
+            _multiply(out[parents[k]], step, out[k])
+
+
+class ChainPoses:
+    """The compiled poses of a skeleton's body nodes (module docstring): ``poses(q)`` gives a
+    fresh (nodes x 4 x 4) array in the skeleton's node order; ``exact`` says whether they
+    matched DART's when built (only then should they stand in for ``getTransform``)."""
+
+    def __init__(self, skeleton: dart.dynamics.Skeleton) -> None:
+        count = skeleton.getNumBodyNodes()
+        nodes = [skeleton.getBodyNode(i) for i in range(count)]
+        self.parents = np.full(count, -1, dtype=np.int64)
+        self.kinds = np.zeros(count, dtype=np.int64)
+        self.first_dofs = np.zeros(count, dtype=np.int64)
+        self.axes = np.zeros((count, 2, 3))
+        self.offsets = np.zeros((count, 4, 4))
+        self.child_inverses = np.zeros((count, 4, 4))
+        self.exact = True
+        for k, node in enumerate(nodes):
+            joint = node.getParentJoint()
+            kind = JOINT_KINDS.get(joint.getType())
+            parent = node.getParentBodyNode()
+            if kind is None or (parent is None) != (kind == FREE) or joint.getNumDofs() == 0:
+                self.exact = False
+                return
+            self.kinds[k] = kind
+            self.parents[k] = -1 if parent is None else parent.getIndexInSkeleton()
+            self.first_dofs[k] = joint.getIndexInSkeleton(0)
+            if kind == REVOLUTE:
+                self.axes[k, 0] = joint.getAxis()
+            elif kind == UNIVERSAL:
+                self.axes[k, 0], self.axes[k, 1] = joint.getAxis1(), joint.getAxis2()
+            self.offsets[k] = joint.getTransformFromParentBodyNode().matrix()
+            self.child_inverses[k] = np.linalg.inv(joint.getTransformFromChildBodyNode().matrix())
+        if np.any(self.parents >= np.arange(count)):
+            self.exact = False
+            return
+        saved = skeleton.getPositions()
+        turned = 0.3 * np.sin(1.0 + np.arange(skeleton.getNumDofs()))
+        skeleton.setPositions(turned)
+        dart_poses = np.array([node.getTransform().matrix() for node in nodes])
+        skeleton.setPositions(saved)
+        self.exact = bool(np.max(np.abs(self.poses(turned) - dart_poses)) <= EXACT_POSE)
+
+    def poses(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Every node's 4 x 4 world pose at the positions ``q`` (a new array)."""
+        out = np.empty((self.parents.size, 4, 4))
+        chain_poses(q, self.parents, self.kinds, self.first_dofs, self.axes, self.offsets,
+                    self.child_inverses, out)
+        return out
