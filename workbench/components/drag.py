@@ -168,7 +168,7 @@ class AerodynamicLoad:
         self.force = np.zeros(3)
         self.power = 0.0
         self.apparent_speed = 0.0
-        self._previous: list[float] | None = None
+        self._previous: tuple[float, float, float] | None = None
         self._steady: tuple[Wind, list[float]] | None = None
 
     def _wind_now(self, time: float) -> list[float]:
@@ -192,8 +192,8 @@ class AerodynamicLoad:
         """Apply the drag for the coming step."""
         if self.body is None:
             self.body = self._rear_frame_body(plant)
-        x, y, z = np.asarray(plant.centre_of_mass(), dtype=float).tolist()
-        point = [x, y, z + self.cop_height]
+        x, y, z = plant.centre_of_mass_values()
+        point = (x, y, z + self.cop_height)
         if self._previous is not None:
             self.distance += math.hypot(x - self._previous[0], y - self._previous[1])
         self._previous = point

@@ -37,9 +37,13 @@ class BodyReads:
     each node depends on, ``dofs``/``counts``) of every body node of ``skeleton``, refreshed
     by ``fresh()`` when ``version()`` (the plant's state version) has moved."""
 
-    def __init__(self, skeleton: dart.dynamics.Skeleton, version: Callable[[], int]) -> None:
+    def __init__(self, skeleton: dart.dynamics.Skeleton, version: Callable[[], int],
+                 poses: Callable[[], NDArray[np.float64]] | None = None) -> None:
         self.skeleton = skeleton
         self.version = version
+        self.pose_source = poses
+        """Every node's pose at the current state in one array (the plant's compiled
+        ``chain_poses``), or None: DART's ``getTransform`` a node."""
         self.nodes = [skeleton.getBodyNode(i) for i in range(skeleton.getNumBodyNodes())]
         counts = [node.getNumDependentGenCoords() for node in self.nodes]
         self.counts = np.array(counts, dtype=np.int64)
@@ -78,8 +82,14 @@ class BodyReads:
             self.stamp = stamp
 
     def read(self) -> None:
-        """Read every node's pose and Jacobian at the skeleton's state."""
+        """Read every node's pose (``pose_source``'s where given) and Jacobian at the
+        skeleton's state."""
         poses, jacobians, world = self.poses, self.jacobians, self.world
+        if self.pose_source is not None:
+            poses[:] = self.pose_source()
+            for k, node, count in self.reads:
+                jacobians[k, :, :count] = node.getJacobian(world)
+            return
         for k, node, count in self.reads:
             poses[k] = node.getTransform().matrix()
             jacobians[k, :, :count] = node.getJacobian(world)

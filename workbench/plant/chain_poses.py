@@ -121,6 +121,21 @@ def chain_poses(q: NDArray[np.float64], parents: NDArray[np.int64],
             _multiply(out[parents[k]], step, out[k])
 
 
+@njit(cache=True)
+def centre_of_mass(poses: NDArray[np.float64], masses: NDArray[np.float64],
+                   centres: NDArray[np.float64]) -> tuple[float, float, float]:
+    """The system's mass centre sum_k m_k (o_k + R_k c_k) / sum_k m_k from the nodes' poses
+    (R_k, o_k), masses m_k and mass centres c_k in their own axes."""
+    total = x = y = z = 0.0
+    for k in range(masses.shape[0]):
+        pose, c, m = poses[k], centres[k], masses[k]
+        x += m * (pose[0, 3] + pose[0, 0] * c[0] + pose[0, 1] * c[1] + pose[0, 2] * c[2])
+        y += m * (pose[1, 3] + pose[1, 0] * c[0] + pose[1, 1] * c[1] + pose[1, 2] * c[2])
+        z += m * (pose[2, 3] + pose[2, 0] * c[0] + pose[2, 1] * c[1] + pose[2, 2] * c[2])
+        total += m
+    return x / total, y / total, z / total
+
+
 class ChainPoses:
     """The compiled poses of a skeleton's body nodes (module docstring): ``poses(q)`` gives a
     fresh (nodes x 4 x 4) array in the skeleton's node order; ``exact`` says whether they
@@ -136,6 +151,8 @@ class ChainPoses:
         self.offsets = np.zeros((count, 4, 4))
         self.child_inverses = np.zeros((count, 4, 4))
         self.exact = True
+        self.masses = np.array([node.getMass() for node in nodes])
+        self.centres = np.array([node.getLocalCOM() for node in nodes], dtype=float)
         for k, node in enumerate(nodes):
             joint = node.getParentJoint()
             kind = JOINT_KINDS.get(joint.getType())
@@ -161,6 +178,10 @@ class ChainPoses:
         dart_poses = np.array([node.getTransform().matrix() for node in nodes])
         skeleton.setPositions(saved)
         self.exact = bool(np.max(np.abs(self.poses(turned) - dart_poses)) <= EXACT_POSE)
+
+    def centre_of_mass(self, poses: NDArray[np.float64]) -> tuple[float, float, float]:
+        """The system's mass centre (world axes) from ``poses`` (``centre_of_mass``)."""
+        return centre_of_mass(poses, self.masses, self.centres)
 
     def poses(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Every node's 4 x 4 world pose at the positions ``q`` (a new array)."""

@@ -39,6 +39,7 @@ from .body_forces import PendingWrenches
 from .body_reads import BodyReads
 from .chain_poses import ChainPoses
 from .constraints import BAUMGARTE_RATE, WHEELS, Constraint, RollingContacts, Transmission
+from .contact_kernel import PENETRATION, VELOCITY
 from .dynamics import PlantDynamics
 from .forces import PlantForces
 from .flex import gear_ratio_of
@@ -149,6 +150,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
             self.transmission = Transmission(self.n, self.dof["rear_hub"], self.dof["crank"],
                                              lambda: self.gear_ratio)
         self._version = 0
+        self._pose_cache: dict[Any, Any] = {}
+        self._pose_version = -1
         self.chain = ChainPoses(self.skeleton)
         """Every body node's pose from q in one compiled call (``chain_poses``; used for
         the poses when ``chain.exact``)."""
@@ -158,7 +161,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
         """Every body node's pose and Jacobian read once a state, with the mass matrix from
         them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""
         if options.rider_joints:
-            self.body_reads = BodyReads(self.skeleton, lambda: self._version)
+            self.body_reads = BodyReads(self.skeleton, lambda: self._version,
+                                        self._all_poses if self.chain.exact else None)
         self.rider: RiderConstraints | None = None
         if options.rider_joints:
             self.rider = RiderConstraints(self, hold_lean=options.hold_lean)
@@ -178,10 +182,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
         """Body forces and wrenches of the coming step, summed per node (``forces``)."""
         self._joint_power = 0.0  # of this step's joint torques, at the step's start
         self._crank_angle = 0.0
-        self._pose_cache: dict[Any, Any] = {}
         self._node_dofs: dict[str, NDArray[np.int64]] = {}
         self._world = dart.dynamics.Frame.World()
-        self._pose_version = -1
         self._contacts_cache: tuple[int, list[Any]] = (-1, [])
         self._values_cache: tuple[int, list[Any]] = (-1, [])
         self.reset(speed=0.0)
@@ -349,16 +351,17 @@ class BicyclePlant(PlantForces, PlantReadouts):
                               f"t = {self.time:.4f} s")
             return
         rolling = self.contact == "rolling"
-        for contact in self.wheel_contact_values():
+        for wheel, row in zip(WHEELS, self.wheel_contact_array().tolist()):
+            penetration = row[PENETRATION]
             if rolling:
-                vx, vy, vz = contact.contact_velocity
-                drift = max(abs(contact.penetration), abs(vx), abs(vy), abs(vz))
+                vx, vy, vz = row[VELOCITY:VELOCITY + 3]
+                drift = max(abs(penetration), abs(vx), abs(vy), abs(vz))
                 if drift > DRIFT_LIMIT:
-                    self._diverge(f"{contact.wheel} wheel contact drifted by {drift:.3g} "
+                    self._diverge(f"{wheel} wheel contact drifted by {drift:.3g} "
                                   f"at t = {self.time:.4f} s")
                     return
-            elif contact.penetration > TYRE_PENETRATION_LIMIT:
-                self._diverge(f"{contact.wheel} wheel sank {contact.penetration:.3f} m into "
+            elif penetration > TYRE_PENETRATION_LIMIT:
+                self._diverge(f"{wheel} wheel sank {penetration:.3f} m into "
                               f"the road at t = {self.time:.3f} s")
                 return
 

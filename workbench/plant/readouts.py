@@ -14,10 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from .body_forces import body_twist, three_floats
-from .contact import CONTACT_ITERATIONS, ContactValues, WheelContact
-from .contact_kernel import WIDTH, flat_contacts
-from .initial_state import heading_vector
-from .road_surface import FlatRoad
+from .contact_readouts import PlantContacts
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
 from .state import COORDINATES, PlantState
 
@@ -29,13 +26,12 @@ if TYPE_CHECKING:
     from .road_surface import RoadSurface
     from .skeleton import PlantSkeleton
 
-WHEELS = ("rear", "front")
 NAMED_DOFS = {"steer": "steer", "rear_hub": "rear_wheel", "front_hub": "front_wheel",
               "crank": "crank"}
 """Skeleton joint name -> its name among the plant state's coordinates."""
 
 
-class PlantReadouts:
+class PlantReadouts(PlantContacts):
     """The readouts of ``BicyclePlant`` (module docstring)."""
 
     skeleton: dart.dynamics.Skeleton
@@ -56,8 +52,6 @@ class PlantReadouts:
     _pose_cache: dict[Any, Any]
     _node_dofs: dict[str, NDArray[np.int64]]
     _world: Any
-    _contacts_cache: tuple[int, list[WheelContact]]
-    _values_cache: tuple[int, list[ContactValues]]
     _crank_angle: float
     _wrenches: "PendingWrenches"
     chain: "ChainPoses"
@@ -89,14 +83,20 @@ class PlantReadouts:
         if pose is None:
             chain = self.chain
             if chain.exact:
-                poses = cache.get("poses")
-                if poses is None:
-                    poses = cache["poses"] = chain.poses(self.positions())
-                pose = poses[self._node_index[node_name]]
+                pose = self._all_poses()[self._node_index[node_name]]
             else:
                 pose = self.built.nodes[node_name].node.getTransform().matrix()
             cache[node_name] = pose
         return pose
+
+    def _all_poses(self) -> NDArray[np.float64]:
+        """Every body node's 4 x 4 world pose (skeleton order) from ``chain_poses``, cached
+        until the state changes (only where ``chain.exact``)."""
+        cache = self._step_cache()
+        poses = cache.get("poses")
+        if poses is None:
+            poses = cache["poses"] = self.chain.poses(self.positions())
+        return poses
 
     def _origin(self, node_name: str) -> tuple[float, float, float]:
         """World position of a body node's origin (floats), cached until the state changes."""
@@ -271,9 +271,13 @@ class PlantReadouts:
         cache = self._step_cache()
         speed = cache.get("speed")
         if speed is None:
-            speed = float(self.velocities()[3:6]
-                          @ heading_vector(self._pose("rear_frame")))
-            cache["speed"] = speed
+            # v . h in floats, h = (f_x, f_y, 0) / |(f_x, f_y)| (``heading_vector``; numpy's
+            # dot on 3-vectors costs microseconds and may fuse multiply-adds).
+            pose = self._pose("rear_frame")
+            fx, fy = float(pose[0, 0]), float(pose[1, 0])
+            vx, vy = self.velocities()[3:5].tolist()
+            norm = math.sqrt(fx * fx + fy * fy)
+            speed = cache["speed"] = vx * (fx / norm) + vy * (fy / norm)
         return speed
 
     @property
@@ -285,20 +289,6 @@ class PlantReadouts:
         if point is None:
             point = cache["position"] = np.array(self.ground_point())
         return point.copy()
-
-    def ground_point(self, wheel: str = "rear") -> tuple[float, float, float]:
-        """A wheel's contact point (x, y, z) in world axes (m) as floats, cached for the
-        current state (``position`` is the rear one as an array)."""
-        cache = self._step_cache()
-        key = ("ground_point", wheel)
-        point = cache.get(key)
-        if point is None:
-            if isinstance(self.road, FlatRoad):
-                point = tuple(self.wheel_contact_array()[WHEELS.index(wheel), 0:3].tolist())
-            else:
-                point = self._rim_contact(wheel)[0]
-            cache[key] = point
-        return point
 
     @property
     def rear_wheel_rate(self) -> float:
@@ -363,116 +353,22 @@ class PlantReadouts:
 
     def centre_of_mass(self) -> NDArray[np.float64]:
         """Centre of mass of the whole system (m, world axes)."""
-        return np.asarray(self.skeleton.getCOM(), dtype=float)
+        return np.array(self.centre_of_mass_values())
 
-    def wheel_contacts(self) -> list[WheelContact]:
-        """Knife-edge contact geometry and material contact velocity of each wheel (computed
-        once per step; the records are shared, do not modify them)."""
-        if self._contacts_cache[0] == self._version:
-            return list(self._contacts_cache[1])
-        contacts = [values.record() for values in self.wheel_contact_values()]
-        self._contacts_cache = (self._version, contacts)
-        return list(contacts)
-
-    def wheel_contact_values(self) -> list[ContactValues]:
-        """``wheel_contacts`` as Python floats (``contact.ContactValues``), computed once per
-        step (the per-step readers' form; the list is shared, do not modify it)."""
-        if self._values_cache[0] == self._version:
-            return self._values_cache[1]
-        if isinstance(self.road, FlatRoad):
-            values = [ContactValues(wheel, tuple(row[0:3]), tuple(row[3:6]),
-                                    tuple(row[6:9]), tuple(row[9:12]), tuple(row[12:15]),
-                                    row[15], row[16], row[17], f"{wheel}_wheel",
-                                    tuple(row[18:21]))
-                      for wheel, row in zip(WHEELS, self.wheel_contact_array().tolist())]
-        else:
-            values = [self._wheel_contact(wheel) for wheel in WHEELS]
-        self._values_cache = (self._version, values)
-        return values
-
-    def wheel_contact_array(self) -> NDArray[np.float64]:
-        """The wheels' contacts as one array, a row a wheel (rear, front), its columns
-        ``contact_kernel``'s (point, normal, forward, lateral, contact velocity, spin rate,
-        camber, penetration, angular velocity, centre), computed once per step: on a flat
-        road in one compiled call (``contact_kernel.flat_contacts``), else from
-        ``wheel_contact_values`` (the array is shared, do not modify it)."""
+    def centre_of_mass_values(self) -> tuple[float, float, float]:
+        """``centre_of_mass`` as floats, cached for the current state: from the compiled
+        poses (``chain_poses.centre_of_mass``, DART's ``getCOM`` to rounding) where they
+        stand in for DART's, else DART's."""
         cache = self._step_cache()
-        rows = cache.get("contact_array")
-        if rows is None:
-            rows = cache["contact_array"] = np.empty((2, WIDTH))
-            road = self.road
-            if isinstance(road, FlatRoad):
-                flat_contacts(self._pose("rear_wheel"), *self._world_jacobian("rear_wheel"),
-                              self._pose("front_wheel"), *self._world_jacobian("front_wheel"),
-                              self.velocities(), self.wheel_radius["rear"],
-                              self.wheel_radius["front"], road.elevation, rows)
+        centre = cache.get("centre_of_mass")
+        if centre is None:
+            if self.chain.exact:
+                centre = self.chain.centre_of_mass(self._all_poses())
             else:
-                for row, c in zip(rows, self.wheel_contact_values()):
-                    row[:] = (*c.point, *c.normal, *c.forward, *c.lateral,
-                              *c.contact_velocity, c.spin_rate, c.camber, c.penetration,
-                              *c.angular_velocity, *self._rim_contact(c.wheel)[3])
-        return rows
-
-    def _rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
-        """(contact point p, road normal n, axis a, centre c) of a wheel as floats: the rim
-        point lowest along the road normal (``contact.contact_point``'s equations; on a
-        curved road the normal found at the point by the same fixed-point iteration), cached
-        until the state changes."""
-        cache = self._step_cache()
-        key = ("rim", wheel)
-        found = cache.get(key)
-        if found is None:
-            found = cache[key] = self._find_rim_contact(wheel)
-        return found
-
-    def _find_rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
-        """``_rim_contact`` computed."""
-        radius = self.wheel_radius[wheel]
-        road = self.road
-        (_, ax, _, cx), (_, ay, _, cy), (_, az, _, cz), _ = self._pose(f"{wheel}_wheel").tolist()
-
-        def rim_point(nx: float, ny: float, nz: float) -> tuple[float, float, float]:
-            dot = nx * ax + ny * ay + nz * az
-            wx, wy, wz = nx - dot * ax, ny - dot * ay, nz - dot * az
-            scale = radius / math.sqrt(wx * wx + wy * wy + wz * wz)
-            return cx - scale * wx, cy - scale * wy, cz - scale * wz
-
-        def normal_at(x: float, y: float) -> tuple[float, float, float]:
-            sx, sy = road.slope(x, y)
-            norm = math.sqrt(sx * sx + sy * sy + 1.0)
-            return -sx / norm, -sy / norm, 1.0 / norm
-
-        if isinstance(road, FlatRoad):
-            nx, ny, nz = 0.0, 0.0, 1.0
-        else:
-            nx, ny, nz = normal_at(cx, cy)
-            for _ in range(CONTACT_ITERATIONS):
-                px, py, _ = rim_point(nx, ny, nz)
-                nx, ny, nz = normal_at(px, py)
-        return rim_point(nx, ny, nz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz)
-
-    def _wheel_contact(self, wheel: str) -> ContactValues:
-        """One wheel's ``ContactValues`` (``contact.py``'s equations in Python floats: numpy
-        costs more per call on 3-vectors than the arithmetic): the point of ``_rim_contact``,
-        the material point's velocity v_c + w x (p - c) (w, v_c = J q' from the wheel
-        node's per-state Jacobian, which its tyre wrench uses too), the wheel frame f = unit(a x n),
-        l = n x f, the camber asin(a . n)."""
-        road = self.road
-        (px, py, pz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz) = self._rim_contact(wheel)
-        wx_, wy_, wz_, vx, vy, vz = self._twist(f"{wheel}_wheel")
-        dx, dy, dz = px - cx, py - cy, pz - cz
-        fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
-        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-        fx, fy, fz = fx / norm, fy / norm, fz / norm
-        return ContactValues(
-            wheel=wheel, point=(px, py, pz), normal=(nx, ny, nz), forward=(fx, fy, fz),
-            lateral=(ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx),
-            contact_velocity=(vx + wy_ * dz - wz_ * dy, vy + wz_ * dx - wx_ * dz,
-                              vz + wx_ * dy - wy_ * dx),
-            spin_rate=wx_ * ax + wy_ * ay + wz_ * az,
-            camber=math.asin(max(-1.0, min(1.0, ax * nx + ay * ny + az * nz))),
-            penetration=(road.height(px, py) - pz) * nz, body=f"{wheel}_wheel",
-            angular_velocity=(wx_, wy_, wz_))
+                x, y, z = self.skeleton.getCOM().tolist()
+                centre = (x, y, z)
+            cache["centre_of_mass"] = centre
+        return centre
 
     def body_centre(self, body_name: str) -> NDArray[np.float64]:
         """Centre of mass (world axes) of a model body, or of a plant body node (a node's
