@@ -4,11 +4,12 @@ DART ``getTransform`` a node (each wraps an Isometry3 for Python: 5-17 us on thi
 DART places a child node at T = T_parent T_offset T_joint(q) T_child^-1 (T_offset and
 T_child the joint's fixed transforms from the parent and to the child node), with
 T_joint of a free joint [exp([r]x), x] for q = (r, x) (rotation vector r, Rodrigues'
-formula exp([r]x) = I + sin t / t [r]x + (1 - cos t) / t^2 [r]x^2, t = |r|), of a revolute
+formula exp([r]x) = I + sin t / t [r]x + (1 - cos t) / t^2 [r]x^2, t = |r|, as DART
+evaluates it: below t = 1e-3 its series to second order), of a revolute
 joint the rotation by q about its axis a, R = cos q I + sin q [a]x + (1 - cos q) a a^T, of a
 universal joint the rotation about its first axis then about its second (e.g. Lynch and
 Park, Modern Robotics, 2017, §3.2.3 and §4.1). The poses equal DART's to rounding (~1e-16;
-``ChainPoses`` checks them against DART's when built, at a turned configuration, and is not
+``ChainPoses`` checks them against DART's when built, at two turned configurations, and is not
 used when they differ by more than ``EXACT_POSE``: another joint type, say).
 """
 
@@ -26,6 +27,8 @@ FREE, REVOLUTE, UNIVERSAL, BALL = 0, 1, 2, 3
 EXACT_POSE = 1e-12
 """Largest difference (m, or of a rotation entry) from DART's poses for which the compiled
 poses stand in for them."""
+SMALL_ROTATION = 1e-3
+"""Angle (rad) below which DART's exp map is its second-order series (``_vector_rotation``)."""
 JOINT_KINDS = {"FreeJoint": FREE, "RevoluteJoint": REVOLUTE, "UniversalJoint": UNIVERSAL,
                "BallJoint": BALL}
 
@@ -50,21 +53,25 @@ def _axis_rotation(ax: float, ay: float, az: float, angle: float,
 
 @njit(cache=True)
 def _vector_rotation(x: float, y: float, z: float, out: NDArray[np.float64]) -> None:
-    """``out`` (3 x 3) <- exp([r]x) of the rotation vector r = (x, y, z) (Rodrigues; its
-    series to second order below |r| = 1e-8, where the rest is below rounding)."""
+    """``out`` (3 x 3) <- DART's exp([r]x) of the rotation vector r = (x, y, z)
+    (``math::expMapRot``): I + sin t / t K + (1 - cos t) / t^2 K^2 with K = [r]x, t = |r|,
+    and below t = ``SMALL_ROTATION`` its second-order series I + K + K^2 / 2 (DART's own
+    choice: the pose DART's dynamics use, within t^3 / 6 of the exact rotation)."""
     angle = math.sqrt(x * x + y * y + z * z)
-    if angle < 1e-8:
-        out[0, 0] = 1.0 - 0.5 * (y * y + z * z)
-        out[0, 1] = -z + 0.5 * x * y
-        out[0, 2] = y + 0.5 * x * z
-        out[1, 0] = z + 0.5 * x * y
-        out[1, 1] = 1.0 - 0.5 * (x * x + z * z)
-        out[1, 2] = -x + 0.5 * y * z
-        out[2, 0] = -y + 0.5 * x * z
-        out[2, 1] = x + 0.5 * y * z
-        out[2, 2] = 1.0 - 0.5 * (x * x + y * y)
-        return
-    _axis_rotation(x / angle, y / angle, z / angle, angle, out)
+    if angle < SMALL_ROTATION:
+        a, b = 1.0, 0.5
+    else:
+        a, b = math.sin(angle) / angle, (1.0 - math.cos(angle)) / (angle * angle)
+    xx, yy, zz, xy, xz, yz = x * x, y * y, z * z, x * y, x * z, y * z
+    out[0, 0] = 1.0 - b * (yy + zz)
+    out[0, 1] = -a * z + b * xy
+    out[0, 2] = a * y + b * xz
+    out[1, 0] = a * z + b * xy
+    out[1, 1] = 1.0 - b * (xx + zz)
+    out[1, 2] = -a * x + b * yz
+    out[2, 0] = -a * y + b * xz
+    out[2, 1] = a * x + b * yz
+    out[2, 2] = 1.0 - b * (xx + yy)
 
 
 @njit(cache=True)
@@ -173,11 +180,14 @@ class ChainPoses:
             self.exact = False
             return
         saved = skeleton.getPositions()
-        turned = 0.3 * np.sin(1.0 + np.arange(skeleton.getNumDofs()))
-        skeleton.setPositions(turned)
-        dart_poses = np.array([node.getTransform().matrix() for node in nodes])
+        worst = 0.0
+        for scale in (0.3, 3e-4):  # turned well past, and within, the small-angle series
+            turned = scale * np.sin(1.0 + np.arange(skeleton.getNumDofs()))
+            skeleton.setPositions(turned)
+            dart_poses = np.array([node.getTransform().matrix() for node in nodes])
+            worst = max(worst, float(np.max(np.abs(self.poses(turned) - dart_poses))))
         skeleton.setPositions(saved)
-        self.exact = bool(np.max(np.abs(self.poses(turned) - dart_poses)) <= EXACT_POSE)
+        self.exact = worst <= EXACT_POSE
 
     def centre_of_mass(self, poses: NDArray[np.float64]) -> tuple[float, float, float]:
         """The system's mass centre (world axes) from ``poses`` (``centre_of_mass``)."""
