@@ -38,12 +38,14 @@ class BodyReads:
     by ``fresh()`` when ``version()`` (the plant's state version) has moved."""
 
     def __init__(self, skeleton: dart.dynamics.Skeleton, version: Callable[[], int],
-                 poses: Callable[[], NDArray[np.float64]] | None = None) -> None:
+                 compiled: Callable[[], tuple[NDArray[np.float64], NDArray[np.float64]]]
+                 | None = None) -> None:
         self.skeleton = skeleton
         self.version = version
-        self.pose_source = poses
-        """Every node's pose at the current state in one array (the plant's compiled
-        ``chain_poses``), or None: DART's ``getTransform`` a node."""
+        self.compiled = compiled
+        """Every node's pose and Jacobian at the current state as two arrays in this
+        class's layout (the plant's compiled ``chain_poses``), or None: DART's
+        ``getTransform`` and ``getJacobian`` a node."""
         self.nodes = [skeleton.getBodyNode(i) for i in range(skeleton.getNumBodyNodes())]
         counts = [node.getNumDependentGenCoords() for node in self.nodes]
         self.counts = np.array(counts, dtype=np.int64)
@@ -82,13 +84,11 @@ class BodyReads:
             self.stamp = stamp
 
     def read(self) -> None:
-        """Read every node's pose (``pose_source``'s where given) and Jacobian at the
-        skeleton's state."""
+        """Read every node's pose and Jacobian at the skeleton's state (``compiled``'s where
+        given)."""
         poses, jacobians, world = self.poses, self.jacobians, self.world
-        if self.pose_source is not None:
-            poses[:] = self.pose_source()
-            for k, node, count in self.reads:
-                jacobians[k, :, :count] = node.getJacobian(world)
+        if self.compiled is not None:
+            poses[:], jacobians[:] = self.compiled()
             return
         for k, node, count in self.reads:
             poses[k] = node.getTransform().matrix()

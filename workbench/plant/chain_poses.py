@@ -1,5 +1,6 @@
-"""Body node poses from the generalised positions in one compiled call (numba), instead of a
-DART ``getTransform`` a node (each wraps an Isometry3 for Python: 5-17 us on this machine).
+"""Body node poses and world Jacobians from the generalised positions in compiled calls
+(numba), instead of a DART ``getTransform`` and ``getJacobian`` a node (each a round trip
+that wraps an Isometry3 or a matrix for Python: 3-17 us on this machine).
 
 DART places a child node at T = T_parent T_offset T_joint(q) T_child^-1 (T_offset and
 T_child the joint's fixed transforms from the parent and to the child node), with
@@ -8,9 +9,11 @@ formula exp([r]x) = I + sin t / t [r]x + (1 - cos t) / t^2 [r]x^2, t = |r|, as D
 evaluates it: below t = 1e-3 its series to second order), of a revolute
 joint the rotation by q about its axis a, R = cos q I + sin q [a]x + (1 - cos q) a a^T, of a
 universal joint the rotation about its first axis then about its second (e.g. Lynch and
-Park, Modern Robotics, 2017, §3.2.3 and §4.1). The poses equal DART's to rounding (~1e-16;
-``ChainPoses`` checks them against DART's when built, at two turned configurations, and is not
-used when they differ by more than ``EXACT_POSE``: another joint type, say).
+Park, Modern Robotics, 2017, §3.2.3 and §4.1); the Jacobians column by column from the joint
+axes and points (``chain_jacobians``, Modern Robotics §5.1). Both equal DART's to rounding
+(~1e-16; ``ChainPoses`` checks them against DART's when built, at two turned
+configurations, and is not used when they differ by more than ``EXACT_POSE``: another joint
+type, say).
 """
 
 from __future__ import annotations
@@ -25,8 +28,8 @@ from numpy.typing import NDArray
 FREE, REVOLUTE, UNIVERSAL, BALL = 0, 1, 2, 3
 """Joint kinds of ``chain_poses``."""
 EXACT_POSE = 1e-12
-"""Largest difference (m, or of a rotation entry) from DART's poses for which the compiled
-poses stand in for them."""
+"""Largest difference (m, or of a rotation or Jacobian entry) from DART's poses and
+Jacobians for which the compiled ones stand in for them."""
 SMALL_ROTATION = 1e-3
 """Angle (rad) below which DART's exp map is its second-order series (``_vector_rotation``)."""
 JOINT_KINDS = {"FreeJoint": FREE, "RevoluteJoint": REVOLUTE, "UniversalJoint": UNIVERSAL,
@@ -129,6 +132,80 @@ def chain_poses(q: NDArray[np.float64], parents: NDArray[np.int64],
 
 
 @njit(cache=True)
+def chain_jacobians(q: NDArray[np.float64], poses: NDArray[np.float64],
+                    parents: NDArray[np.int64], kinds: NDArray[np.int64],
+                    first_dofs: NDArray[np.int64], axes: NDArray[np.float64],
+                    offsets: NDArray[np.float64], children: NDArray[np.float64],
+                    owners: NDArray[np.int64], node_dofs: NDArray[np.int64],
+                    counts: NDArray[np.int64], out: NDArray[np.float64]) -> None:
+    """``out[k, :, c]`` <- column c of node k's 6 x ``counts[k]`` world Jacobian at its
+    origin o_k (rows angular then linear, DART's ``getJacobian(World)``), the column of dof
+    ``node_dofs[k, c]``, owned by the joint of node j = ``owners[dof]``: [w; w x (o_k - p)]
+    with p the joint's point (the origin of T_j T_child, ``children[j]`` = T_child) and w its
+    world axis: a revolute joint's R_F a (R_F the rotation of T_parent T_offset), a universal
+    joint's R_F a_1 and R_F R(a_1, q_1) a_2, a ball joint's columns of R_j R_child (its
+    rates are the angular velocity in the child's axes), a free joint's world axes (its
+    rates are world angular velocity, then world velocity of p: columns [0; e_i])."""
+    frame = np.empty((3, 3))
+    turned = np.empty((3, 3))
+    for k in range(parents.shape[0]):
+        ox, oy, oz = poses[k, 0, 3], poses[k, 1, 3], poses[k, 2, 3]
+        for c in range(counts[k]):
+            d = node_dofs[k, c]
+            j = owners[d]
+            local = d - first_dofs[j]
+            kind = kinds[j]
+            pose, child = poses[j], children[j]
+            px = pose[0, 0] * child[0, 3] + pose[0, 1] * child[1, 3] + pose[0, 2] * child[2, 3] + pose[0, 3]
+            py = pose[1, 0] * child[0, 3] + pose[1, 1] * child[1, 3] + pose[1, 2] * child[2, 3] + pose[1, 3]
+            pz = pose[2, 0] * child[0, 3] + pose[2, 1] * child[1, 3] + pose[2, 2] * child[2, 3] + pose[2, 3]
+            if kind == FREE and local >= 3:
+                for r in range(6):
+                    out[k, r, c] = 0.0
+                out[k, local, c] = 1.0
+                continue
+            if kind == FREE:
+                wx, wy, wz = 0.0, 0.0, 0.0
+                if local == 0:
+                    wx = 1.0
+                elif local == 1:
+                    wy = 1.0
+                else:
+                    wz = 1.0
+            elif kind == BALL:
+                wx = pose[0, 0] * child[0, local] + pose[0, 1] * child[1, local] + pose[0, 2] * child[2, local]
+                wy = pose[1, 0] * child[0, local] + pose[1, 1] * child[1, local] + pose[1, 2] * child[2, local]
+                wz = pose[2, 0] * child[0, local] + pose[2, 1] * child[1, local] + pose[2, 2] * child[2, local]
+            else:
+                if parents[j] < 0:
+                    for a in range(3):
+                        for b in range(3):
+                            frame[a, b] = offsets[j, a, b]
+                else:
+                    parent = poses[parents[j]]
+                    for a in range(3):
+                        for b in range(3):
+                            frame[a, b] = (parent[a, 0] * offsets[j, 0, b]
+                                           + parent[a, 1] * offsets[j, 1, b]
+                                           + parent[a, 2] * offsets[j, 2, b])
+                ax, ay, az = axes[j, 0, 0], axes[j, 0, 1], axes[j, 0, 2]
+                if kind == UNIVERSAL and local == 1:
+                    _axis_rotation(ax, ay, az, q[d - 1], turned)
+                    bx, by, bz = axes[j, 1, 0], axes[j, 1, 1], axes[j, 1, 2]
+                    ax = turned[0, 0] * bx + turned[0, 1] * by + turned[0, 2] * bz
+                    ay = turned[1, 0] * bx + turned[1, 1] * by + turned[1, 2] * bz
+                    az = turned[2, 0] * bx + turned[2, 1] * by + turned[2, 2] * bz
+                wx = frame[0, 0] * ax + frame[0, 1] * ay + frame[0, 2] * az
+                wy = frame[1, 0] * ax + frame[1, 1] * ay + frame[1, 2] * az
+                wz = frame[2, 0] * ax + frame[2, 1] * ay + frame[2, 2] * az
+            rx, ry, rz = ox - px, oy - py, oz - pz
+            out[k, 0, c], out[k, 1, c], out[k, 2, c] = wx, wy, wz
+            out[k, 3, c] = wy * rz - wz * ry
+            out[k, 4, c] = wz * rx - wx * rz
+            out[k, 5, c] = wx * ry - wy * rx
+
+
+@njit(cache=True)
 def centre_of_mass(poses: NDArray[np.float64], masses: NDArray[np.float64],
                    centres: NDArray[np.float64]) -> tuple[float, float, float]:
     """The system's mass centre sum_k m_k (o_k + R_k c_k) / sum_k m_k from the nodes' poses
@@ -144,9 +221,11 @@ def centre_of_mass(poses: NDArray[np.float64], masses: NDArray[np.float64],
 
 
 class ChainPoses:
-    """The compiled poses of a skeleton's body nodes (module docstring): ``poses(q)`` gives a
-    fresh (nodes x 4 x 4) array in the skeleton's node order; ``exact`` says whether they
-    matched DART's when built (only then should they stand in for ``getTransform``)."""
+    """The compiled poses and Jacobians of a skeleton's body nodes (module docstring):
+    ``poses(q)`` gives a fresh (nodes x 4 x 4) array in the skeleton's node order,
+    ``jacobians(q, poses)`` a (nodes x 6 x max k) one; ``exact`` says whether they matched
+    DART's when built (only then should they stand in for ``getTransform`` and
+    ``getJacobian``)."""
 
     def __init__(self, skeleton: dart.dynamics.Skeleton) -> None:
         count = skeleton.getNumBodyNodes()
@@ -157,6 +236,15 @@ class ChainPoses:
         self.axes = np.zeros((count, 2, 3))
         self.offsets = np.zeros((count, 4, 4))
         self.child_inverses = np.zeros((count, 4, 4))
+        self.children = np.zeros((count, 4, 4))
+        counts = [node.getNumDependentGenCoords() for node in nodes]
+        self.counts = np.array(counts, dtype=np.int64)
+        self.dofs = np.zeros((count, max(counts)), dtype=np.int64)
+        """Each node's dependent dofs (row k, the first ``counts[k]``), DART's order."""
+        for k, node in enumerate(nodes):
+            self.dofs[k, :counts[k]] = [node.getDependentGenCoordIndex(i)
+                                        for i in range(counts[k])]
+        self.owners = np.zeros(skeleton.getNumDofs(), dtype=np.int64)
         self.exact = True
         self.masses = np.array([node.getMass() for node in nodes])
         self.centres = np.array([node.getLocalCOM() for node in nodes], dtype=float)
@@ -175,7 +263,9 @@ class ChainPoses:
             elif kind == UNIVERSAL:
                 self.axes[k, 0], self.axes[k, 1] = joint.getAxis1(), joint.getAxis2()
             self.offsets[k] = joint.getTransformFromParentBodyNode().matrix()
-            self.child_inverses[k] = np.linalg.inv(joint.getTransformFromChildBodyNode().matrix())
+            self.children[k] = joint.getTransformFromChildBodyNode().matrix()
+            self.child_inverses[k] = np.linalg.inv(self.children[k])
+            self.owners[[joint.getIndexInSkeleton(i) for i in range(joint.getNumDofs())]] = k
         if np.any(self.parents >= np.arange(count)):
             self.exact = False
             return
@@ -185,13 +275,30 @@ class ChainPoses:
             turned = scale * np.sin(1.0 + np.arange(skeleton.getNumDofs()))
             skeleton.setPositions(turned)
             dart_poses = np.array([node.getTransform().matrix() for node in nodes])
-            worst = max(worst, float(np.max(np.abs(self.poses(turned) - dart_poses))))
+            poses = self.poses(turned)
+            worst = max(worst, float(np.max(np.abs(poses - dart_poses))))
+            jacobians = self.jacobians(turned, poses)
+            world = dart.dynamics.Frame.World()
+            for k, node in enumerate(nodes):
+                worst = max(worst, float(np.max(np.abs(
+                    jacobians[k, :, :counts[k]] - node.getJacobian(world)))))
         skeleton.setPositions(saved)
         self.exact = worst <= EXACT_POSE
 
     def centre_of_mass(self, poses: NDArray[np.float64]) -> tuple[float, float, float]:
         """The system's mass centre (world axes) from ``poses`` (``centre_of_mass``)."""
         return centre_of_mass(poses, self.masses, self.centres)
+
+    def jacobians(self, q: NDArray[np.float64], poses: NDArray[np.float64]
+                  ) -> NDArray[np.float64]:
+        """Every node's 6 x ``counts[k]`` world Jacobian (``chain_jacobians``; columns
+        beyond ``counts[k]`` zero) at the positions ``q`` and their ``poses`` (a new
+        array)."""
+        out = np.zeros((self.parents.size, 6, self.dofs.shape[1]))
+        chain_jacobians(q, poses, self.parents, self.kinds, self.first_dofs, self.axes,
+                        self.offsets, self.children, self.owners, self.dofs, self.counts,
+                        out)
+        return out
 
     def poses(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Every node's 4 x 4 world pose at the positions ``q`` (a new array)."""

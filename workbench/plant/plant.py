@@ -161,8 +161,10 @@ class BicyclePlant(PlantForces, PlantReadouts):
         """Every body node's pose and Jacobian read once a state, with the mass matrix from
         them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""
         if options.rider_joints:
-            self.body_reads = BodyReads(self.skeleton, lambda: self._version,
-                                        self._all_poses if self.chain.exact else None)
+            self.body_reads = BodyReads(
+                self.skeleton, lambda: self._version,
+                (lambda: (self._all_poses(), self._all_jacobians())) if self.chain.exact
+                else None)
         self.rider: RiderConstraints | None = None
         if options.rider_joints:
             self.rider = RiderConstraints(self, hold_lean=options.hold_lean)

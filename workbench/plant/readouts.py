@@ -111,7 +111,8 @@ class PlantReadouts(PlantContacts):
     def _world_jacobian(self, node_name: str) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         """DART's 6 x k world Jacobian of a body node's origin over the k dofs it depends on
         (rows: angular, then linear velocity) and those dofs' skeleton indices, cached until
-        the state changes."""
+        the state changes: from ``chain_poses`` (DART's to rounding) where the skeleton's
+        joints allow, else DART's ``getJacobian``."""
         cache = self._step_cache()
         key = ("jacobian", node_name)
         entry = cache.get(key)
@@ -122,8 +123,24 @@ class PlantReadouts(PlantContacts):
                 dofs = self._node_dofs[node_name] = np.array(
                     [node.getDependentGenCoordIndex(i)
                      for i in range(node.getNumDependentGenCoords())], dtype=np.int64)
-            entry = cache[key] = (node.getJacobian(self._world), dofs)
+            if self.chain.exact:
+                jacobian = np.ascontiguousarray(
+                    self._all_jacobians()[self._node_index[node_name], :, :dofs.size])
+            else:
+                jacobian = node.getJacobian(self._world)
+            entry = cache[key] = (jacobian, dofs)
         return entry
+
+    def _all_jacobians(self) -> NDArray[np.float64]:
+        """Every body node's world Jacobian (nodes x 6 x max k, ``chain.dofs`` columns) from
+        ``chain_poses.chain_jacobians``, cached until the state changes (only where
+        ``chain.exact``)."""
+        cache = self._step_cache()
+        jacobians = cache.get("jacobians")
+        if jacobians is None:
+            jacobians = cache["jacobians"] = self.chain.jacobians(self.positions(),
+                                                                  self._all_poses())
+        return jacobians
 
     def velocities(self) -> NDArray[np.float64]:
         """The skeleton's generalised velocities q' (DART's order), read once a state (the
