@@ -46,8 +46,8 @@ from scipy.linalg import expm, solve_continuous_are
 
 from ..core.errors import ModelError
 from ..linearisation.steady_turn import SteadyTurn, TurnLinearisation
-from .controllers import BalanceController, Track, wrap_angle
-from .turn_blend import blend_responses
+from .controllers import BalanceController, Track
+from .turn_blend import follower_torque, index_array
 
 TURN_SPEEDS = (2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0, 25.0)
 """Speed nodes (m/s) of the schedule; beyond its ends the end designs hold."""
@@ -154,6 +154,9 @@ class TurnFollower:
         self._brackets: dict[tuple[Any, ...], tuple[list[tuple[int, int]],
                                                     NDArray[np.float64], list[float],
                                                     list[float]]] = {}
+        self._indices: tuple[Any, ...] | None = None
+        """(the plant's dof map, its position and rate joint indices of the reduced state, a
+        buffer of it), for ``follower_torque``."""
         self._speed_nodes = tuple(self.speeds.tolist())
         self._acceleration_nodes = tuple(self.accelerations.tolist())
         self._q = self._state_weights()
@@ -335,9 +338,9 @@ class TurnFollower:
 
         T = sum_d w_d (T*_d - K_d (x - x*_d) - P_d (w - kappa_d)) over the scheduled designs d
         with their bilinear weights w_d (``scheduled``), evaluated as sum_d w_d (c_d - h_d z)
-        with the designs stacked (``_blend``) and the previewed curvature and products in one
-        compiled call (``turn_blend``): the same sum regrouped, so the torque moves by
-        rounding only (about 1e-15 relative)."""
+        with the designs stacked (``_blend``) and the reduced state, previewed curvature,
+        products and sums in one compiled call (``turn_blend.follower_torque``): the same
+        sum regrouped, so the torque moves by rounding only (about 1e-15 relative)."""
         x, y, _ = plant.ground_point()
         point = self.track.project(x, y)
         self.last = point
@@ -355,21 +358,20 @@ class TurnFollower:
         else:
             yaw = plant.yaw
             grade = slope_x * math.cos(yaw) + slope_y * math.sin(yaw)
-        reduced, yaw = self.linearisation.reduced_state(
-            plant.positions(), plant.velocities(), lags, plant.dof,
-            ground_height=road.height(x, y), road_grade=grade)
+        indices = self._indices
+        if indices is None or indices[0] is not plant.dof:
+            lin = self.linearisation
+            indices = self._indices = (plant.dof, index_array(plant.dof, lin.position_joints),
+                                       index_array(plant.dof, lin.rate_joints),
+                                       np.empty(lin.size))
         speed = plant.speed
         weights, stack, constants, rolls = self._scheduled_blend(speed, point.curvature)
         track = self.track
-        responses = blend_responses(
-            stack, reduced, wrap_angle(yaw - point.heading), point.lateral_offset,
-            self.integral, point.distance, speed, self.preview_times, track.distance,
-            track.curvature).tolist()
-        torque = 0.0
-        roll_reference = 0.0
-        for weight, constant, response, roll in zip(weights, constants, responses, rolls):
-            torque += weight * (constant - response)
-            roll_reference += weight * roll
+        torque, roll_reference = follower_torque(
+            plant.positions(), plant.velocities(), indices[1], indices[2], np.array(lags),
+            road.height(x, y), grade, point.heading, point.lateral_offset, self.integral,
+            point.distance, speed, self.preview_times, track.distance, track.curvature,
+            stack, np.array(constants), np.array(weights), np.array(rolls), indices[3])
         self.balance.roll_reference = roll_reference
         self.balance.last_torque = torque
         plant.apply_joint_torque("steer", torque)
