@@ -66,12 +66,20 @@ class RollingContacts:
 
     def __init__(self, skeleton: dart.dynamics.Skeleton,
                  wheel_nodes: dict[str, dart.dynamics.BodyNode],
-                 wheel_radius: dict[str, float], road: RoadSurface) -> None:
+                 wheel_radius: dict[str, float], road: RoadSurface,
+                 compiled: Callable[[], tuple[NDArray[np.float64], NDArray[np.float64]]]
+                 | None = None) -> None:
         self.skeleton = skeleton
+        self.compiled = compiled
+        """Every body node's pose and world Jacobian at the current state (the plant's
+        compiled ``chain_poses``, rows by node index), or None: ``velocity_rows`` asks DART
+        (``getCOM``/``getTransform`` and ``getJacobian`` a wheel)."""
         self.wheel_nodes = wheel_nodes
         self.wheel_radius = wheel_radius
         self.road = road
         self.world = dart.dynamics.Frame.World()
+        self.indices = [wheel_nodes[wheel].getIndexInSkeleton() for wheel in WHEELS]
+        """The wheel nodes' rows in the compiled poses and Jacobians."""
         self.nodes = [(3 * k, wheel_nodes[wheel], wheel_radius[wheel], np.array(
             [wheel_nodes[wheel].getDependentGenCoordIndex(i)
              for i in range(wheel_nodes[wheel].getNumDependentGenCoords())], dtype=np.int64))
@@ -176,10 +184,17 @@ class RollingContacts:
         elevation = road.elevation
         drift = 0.0
         centred = self.centred
-        for first, node, radius, dofs in self.nodes:
-            centre_height = (node.getCOM()[2] if centred
-                             else node.getTransform().translation()[2])
-            height = flat_rolling_rows(node.getJacobian(world), dofs, float(centre_height),
+        compiled = self.compiled() if self.compiled is not None else None
+        for (first, node, radius, dofs), index in zip(self.nodes, self.indices):
+            if compiled is not None:
+                poses, jacobians = compiled
+                centre_height = poses[index, 2, 3]
+                jacobian = np.ascontiguousarray(jacobians[index, :, :dofs.size])
+            else:
+                centre_height = (node.getCOM()[2] if centred
+                                 else node.getTransform().translation()[2])
+                jacobian = node.getJacobian(world)
+            height = flat_rolling_rows(jacobian, dofs, float(centre_height),
                                        radius, elevation, BAUMGARTE_RATE, first, rows, target)
             if height > drift:
                 drift = height

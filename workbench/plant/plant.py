@@ -141,30 +141,30 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self.time = 0.0
         self.status = "running"
         self.status_reason = ""
-        self.rolling = RollingContacts(self.skeleton, self.wheel_nodes, self.wheel_radius,
-                                       self.road)
+        self._version = 0
+        self._pose_cache: dict[Any, Any] = {}
+        self._pose_version = -1
+        self.chain = ChainPoses(self.skeleton)
+        """Every body node's pose and world Jacobian from q in compiled calls
+        (``chain_poses``; they stand in for DART's reads when ``chain.exact``)."""
+        self._node_index = {name: record.node.getIndexInSkeleton()
+                            for name, record in self.built.nodes.items()}
+        self.rolling = RollingContacts(
+            self.skeleton, self.wheel_nodes, self.wheel_radius, self.road,
+            (lambda: (self._all_poses(), self._all_jacobians())) if self.chain.exact
+            else None)
         """The rolling contacts (in the constraints with ``contact="rolling"``; their rows
         also give a tyre plant's initial velocities)."""
         self.transmission: Transmission | None = None
         if self.built.has_crank:
             self.transmission = Transmission(self.n, self.dof["rear_hub"], self.dof["crank"],
                                              lambda: self.gear_ratio)
-        self._version = 0
-        self._pose_cache: dict[Any, Any] = {}
-        self._pose_version = -1
-        self.chain = ChainPoses(self.skeleton)
-        """Every body node's pose from q in one compiled call (``chain_poses``; used for
-        the poses when ``chain.exact``)."""
-        self._node_index = {name: record.node.getIndexInSkeleton()
-                            for name, record in self.built.nodes.items()}
         self.body_reads: BodyReads | None = None
         """Every body node's pose and Jacobian read once a state, with the mass matrix from
         them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""
         if options.rider_joints:
-            self.body_reads = BodyReads(
-                self.skeleton, lambda: self._version,
-                (lambda: (self._all_poses(), self._all_jacobians())) if self.chain.exact
-                else None)
+            self.body_reads = BodyReads(self.skeleton, lambda: self._version,
+                                        self.rolling.compiled)
         self.rider: RiderConstraints | None = None
         if options.rider_joints:
             self.rider = RiderConstraints(self, hold_lean=options.hold_lean)
