@@ -21,7 +21,8 @@ figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared m
 Prints microseconds per step, each as a ratio to the bare step, and how much faster than real
 time each runs; ``--loads`` adds where a bends step's time goes (each load's ``apply`` and
 the plant's own step and status check, timed around the calls, and the part of the loads'
-time spent in the plant's ``apply_body_wrench``, which ``apply_body_force`` calls).
+time spent in the plant's ``apply_body_wrench``, which ``apply_body_force`` calls, and
+``apply_origin_wrench``, the tyre load's: both in the one "apply_body_wrench" line).
 """
 
 from __future__ import annotations
@@ -157,19 +158,21 @@ def load_breakdown(seconds: float) -> Counter:
             spent[self.name] += clock() - start
 
     plant.loads = [Timed(load) for load in plant.loads]
-    apply_body_wrench = plant.apply_body_wrench
     inside = Counter()
 
-    def timed_body_wrench(*args) -> None:
-        start = clock()
-        apply_body_wrench(*args)
-        inside["apply_body_wrench"] += clock() - start
+    def timed(method: Callable[..., None]) -> Callable[..., None]:
+        def call(*args) -> None:
+            start = clock()
+            method(*args)
+            inside["apply_body_wrench"] += clock() - start
+        return call
 
     # The plant's own share of the loads' time: its apply_body_wrench (apply_body_force
-    # calls it), called by the tyre load (one a wheel) and drag (one); timed around the
-    # calls, not subtracted. The one compiled call that adds them to tau before the step is
-    # in the plant's own time.
-    plant.apply_body_wrench = timed_body_wrench
+    # calls it; drag's one) and apply_origin_wrench (the tyre load's, one a wheel); timed
+    # around the calls, not subtracted. The one compiled call that adds them to tau before
+    # the step is in the plant's own time.
+    plant.apply_body_wrench = timed(plant.apply_body_wrench)
+    plant.apply_origin_wrench = timed(plant.apply_origin_wrench)
     steps = round(seconds / COURSE_DT)
     start = clock()
     plant.step(steps)
