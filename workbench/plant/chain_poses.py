@@ -25,6 +25,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from .contact_kernel import WIDTH, flat_contact
+
 FREE, REVOLUTE, UNIVERSAL, BALL = 0, 1, 2, 3
 """Joint kinds of ``chain_poses``."""
 EXACT_POSE = 1e-12
@@ -220,6 +222,46 @@ def centre_of_mass(poses: NDArray[np.float64], masses: NDArray[np.float64],
     return x / total, y / total, z / total
 
 
+@njit(cache=True)
+def state_reads(q: NDArray[np.float64], qd: NDArray[np.float64],
+                parents: NDArray[np.int64], kinds: NDArray[np.int64],
+                first_dofs: NDArray[np.int64], axes: NDArray[np.float64],
+                offsets: NDArray[np.float64], child_inverses: NDArray[np.float64],
+                children: NDArray[np.float64], owners: NDArray[np.int64],
+                node_dofs: NDArray[np.int64], counts: NDArray[np.int64],
+                masses: NDArray[np.float64], centres: NDArray[np.float64],
+                wheels: NDArray[np.int64], radii: NDArray[np.float64], elevation: float,
+                poses: NDArray[np.float64], jacobians: NDArray[np.float64],
+                twists: NDArray[np.float64], centre: NDArray[np.float64],
+                contacts: NDArray[np.float64]) -> None:
+    """What a step reads of the state, in one call: every node's pose (``chain_poses``),
+    world Jacobian (``chain_jacobians``) and twist (w, v_o) = J q' (``body_forces.
+    body_twist``'s sums, in its order), the mass centre (``centre_of_mass``) and, for the
+    nodes ``wheels`` (rear, front) of ``radii`` on the plane z = ``elevation`` (NaN: not a
+    flat road, no rows), the contact rows of ``contact_kernel.flat_contact``."""
+    chain_poses(q, parents, kinds, first_dofs, axes, offsets, child_inverses, poses)
+    chain_jacobians(q, poses, parents, kinds, first_dofs, axes, offsets, children, owners,
+                    node_dofs, counts, jacobians)
+    for k in range(parents.shape[0]):
+        wx = wy = wz = vx = vy = vz = 0.0
+        for c in range(counts[k]):
+            rate = qd[node_dofs[k, c]]
+            wx += jacobians[k, 0, c] * rate
+            wy += jacobians[k, 1, c] * rate
+            wz += jacobians[k, 2, c] * rate
+            vx += jacobians[k, 3, c] * rate
+            vy += jacobians[k, 4, c] * rate
+            vz += jacobians[k, 5, c] * rate
+        twists[k, 0], twists[k, 1], twists[k, 2] = wx, wy, wz
+        twists[k, 3], twists[k, 4], twists[k, 5] = vx, vy, vz
+    centre[0], centre[1], centre[2] = centre_of_mass(poses, masses, centres)
+    if elevation == elevation:
+        for w in range(wheels.shape[0]):
+            k = wheels[w]
+            flat_contact(poses[k], jacobians[k], node_dofs[k, :counts[k]], qd, radii[w],
+                         elevation, contacts[w])
+
+
 class ChainPoses:
     """The compiled poses and Jacobians of a skeleton's body nodes (module docstring):
     ``poses(q)`` gives a fresh (nodes x 4 x 4) array in the skeleton's node order,
@@ -299,6 +341,24 @@ class ChainPoses:
                         self.offsets, self.children, self.owners, self.dofs, self.counts,
                         out)
         return out
+
+    def read(self, q: NDArray[np.float64], qd: NDArray[np.float64],
+             wheels: NDArray[np.int64], radii: NDArray[np.float64], elevation: float
+             ) -> tuple[NDArray[np.float64], ...]:
+        """(poses, Jacobians, twists (nodes x 6), mass centre (3,), the wheels' contact rows
+        (2 x ``contact_kernel.WIDTH``, unset for ``elevation`` NaN)) at (q, q') in one call
+        (``state_reads``; new arrays)."""
+        count = self.parents.size
+        poses = np.empty((count, 4, 4))
+        jacobians = np.zeros((count, 6, self.dofs.shape[1]))
+        twists = np.empty((count, 6))
+        centre = np.empty(3)
+        contacts = np.empty((wheels.size, WIDTH))
+        state_reads(q, qd, self.parents, self.kinds, self.first_dofs, self.axes, self.offsets,
+                    self.child_inverses, self.children, self.owners, self.dofs, self.counts,
+                    self.masses, self.centres, wheels, radii, elevation, poses, jacobians,
+                    twists, centre, contacts)
+        return poses, jacobians, twists, centre, contacts
 
     def poses(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Every node's 4 x 4 world pose at the positions ``q`` (a new array)."""

@@ -31,7 +31,7 @@ WIDTH = 24
 
 
 @njit(cache=True)
-def _flat_contact(pose: NDArray[np.float64], jacobian: NDArray[np.float64],
+def flat_contact(pose: NDArray[np.float64], jacobian: NDArray[np.float64],
                   dofs: NDArray[np.int64], velocities: NDArray[np.float64], radius: float,
                   elevation: float, row: NDArray[np.float64]) -> None:
     """One wheel's contact row on the plane z = ``elevation`` (module docstring): ``pose``
@@ -80,7 +80,7 @@ def flat_contacts(rear_pose: NDArray[np.float64], rear_jacobian: NDArray[np.floa
                   elevation: float, out: NDArray[np.float64]) -> None:
     """``out`` (2 x ``WIDTH``) <- the rear and front wheels' contact rows on the plane
     z = ``elevation`` (module docstring)."""
-    _flat_contact(rear_pose, rear_jacobian, rear_dofs, velocities, rear_radius, elevation,
+    flat_contact(rear_pose, rear_jacobian, rear_dofs, velocities, rear_radius, elevation,
                   out[0])
-    _flat_contact(front_pose, front_jacobian, front_dofs, velocities, front_radius,
+    flat_contact(front_pose, front_jacobian, front_dofs, velocities, front_radius,
                   elevation, out[1])

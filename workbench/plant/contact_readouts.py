@@ -34,6 +34,8 @@ class PlantContacts:
     _pose: Any
     _world_jacobian: Any
     _twist: Any
+    _reads: Any
+    chain: Any
     velocities: Any
     """(``PlantReadouts``: the per-state cache, poses, Jacobians, twists and rates.)"""
 
@@ -80,13 +82,17 @@ class PlantContacts:
         """The wheels' contacts as one array, a row a wheel (rear, front), its columns
         ``contact_kernel``'s (point, normal, forward, lateral, contact velocity, spin rate,
         camber, penetration, angular velocity, centre), computed once per step: on a flat
-        road in one compiled call (``contact_kernel.flat_contacts``), else from
+        road in one compiled call (``contact_kernel``'s, in the plant's one read of the state
+        ``_reads`` where the compiled poses stand in for DART's), else from
         ``wheel_contact_values`` (the array is shared, do not modify it)."""
         cache = self._step_cache()
         rows = cache.get("contact_array")
         if rows is None:
-            rows = cache["contact_array"] = np.empty((2, WIDTH))
             road = self.road
+            if isinstance(road, FlatRoad) and self.chain.exact:
+                rows = cache["contact_array"] = self._reads()[4]
+                return rows
+            rows = cache["contact_array"] = np.empty((2, WIDTH))
             if isinstance(road, FlatRoad):
                 flat_contacts(self._pose("rear_wheel"), *self._world_jacobian("rear_wheel"),
                               self._pose("front_wheel"), *self._world_jacobian("front_wheel"),

@@ -149,6 +149,9 @@ class BicyclePlant(PlantForces, PlantReadouts):
         (``chain_poses``; they stand in for DART's reads when ``chain.exact``)."""
         self._node_index = {name: record.node.getIndexInSkeleton()
                             for name, record in self.built.nodes.items()}
+        self._wheel_rows = np.array([self._node_index[f"{w}_wheel"] for w in WHEELS],
+                                    dtype=np.int64)
+        self._wheel_radii = np.array([self.wheel_radius[w] for w in WHEELS])
         self.rolling = RollingContacts(
             self.skeleton, self.wheel_nodes, self.wheel_radius, self.road,
             (lambda: (self._all_poses(), self._all_jacobians())) if self.chain.exact

@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..core.errors import ModelError
 from .body_forces import body_twist, three_floats
 from .contact_readouts import PlantContacts
+from .road_surface import FlatRoad
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
 from .state import COORDINATES, PlantState
 
@@ -56,6 +57,8 @@ class PlantReadouts(PlantContacts):
     _wrenches: "PendingWrenches"
     chain: "ChainPoses"
     _node_index: dict[str, int]
+    _wheel_rows: NDArray[np.int64]
+    _wheel_radii: NDArray[np.float64]
 
     def _node_of(self, body_name: str) -> dart.dynamics.BodyNode:
         node_name = self.built.body_node.get(body_name)
@@ -89,14 +92,24 @@ class PlantReadouts(PlantContacts):
             cache[node_name] = pose
         return pose
 
+    def _reads(self) -> tuple[NDArray[np.float64], ...]:
+        """What a step reads of the state, from q and q' in one compiled call
+        (``chain_poses.state_reads``: every node's pose, Jacobian and twist, the mass centre,
+        the wheels' contact rows on a flat road), cached until the state changes (only
+        where ``chain.exact``)."""
+        cache = self._step_cache()
+        reads = cache.get("reads")
+        if reads is None:
+            road = self.road
+            reads = cache["reads"] = self.chain.read(
+                self.positions(), self.velocities(), self._wheel_rows, self._wheel_radii,
+                road.elevation if isinstance(road, FlatRoad) else math.nan)
+        return reads
+
     def _all_poses(self) -> NDArray[np.float64]:
         """Every body node's 4 x 4 world pose (skeleton order) from ``chain_poses``, cached
         until the state changes (only where ``chain.exact``)."""
-        cache = self._step_cache()
-        poses = cache.get("poses")
-        if poses is None:
-            poses = cache["poses"] = self.chain.poses(self.positions())
-        return poses
+        return self._reads()[0]
 
     def _origin(self, node_name: str) -> tuple[float, float, float]:
         """World position of a body node's origin (floats), cached until the state changes."""
@@ -135,12 +148,7 @@ class PlantReadouts(PlantContacts):
         """Every body node's world Jacobian (nodes x 6 x max k, ``chain.dofs`` columns) from
         ``chain_poses.chain_jacobians``, cached until the state changes (only where
         ``chain.exact``)."""
-        cache = self._step_cache()
-        jacobians = cache.get("jacobians")
-        if jacobians is None:
-            jacobians = cache["jacobians"] = self.chain.jacobians(self.positions(),
-                                                                  self._all_poses())
-        return jacobians
+        return self._reads()[1]
 
     def velocities(self) -> NDArray[np.float64]:
         """The skeleton's generalised velocities q' (DART's order), read once a state (the
@@ -176,13 +184,18 @@ class PlantReadouts(PlantContacts):
 
     def _twist(self, node_name: str) -> tuple[float, float, float, float, float, float]:
         """(w, v_o) of a body node in world axes from its per-state Jacobian
-        (``body_forces.body_twist``), cached until the state changes."""
+        (``body_forces.body_twist``, or its sums in ``_reads``), cached until the state
+        changes."""
         cache = self._step_cache()
         key = ("twist", node_name)
         twist = cache.get(key)
         if twist is None:
-            jacobian, dofs = self._world_jacobian(node_name)
-            twist = cache[key] = body_twist(jacobian, dofs, self.velocities())
+            if self.chain.exact:
+                twist = cache[key] = tuple(
+                    self._reads()[2][self._node_index[node_name]].tolist())
+            else:
+                jacobian, dofs = self._world_jacobian(node_name)
+                twist = cache[key] = body_twist(jacobian, dofs, self.velocities())
         return twist
 
     # ------------------------------------------------------------------ named state
@@ -380,7 +393,8 @@ class PlantReadouts(PlantContacts):
         centre = cache.get("centre_of_mass")
         if centre is None:
             if self.chain.exact:
-                centre = self.chain.centre_of_mass(self._all_poses())
+                x, y, z = self._reads()[3].tolist()
+                centre = (x, y, z)
             else:
                 x, y, z = self.skeleton.getCOM().tolist()
                 centre = (x, y, z)
