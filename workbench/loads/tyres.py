@@ -74,7 +74,8 @@ class TyreContactLoad:
             front = front or model_front
         self.parameters = {"rear": rear, "front": front}
         self.states = {"rear": TyreState(), "front": TyreState()}
-        self.forces: dict[str, TyreForces] = {}
+        self._forces: dict[str, TyreForces] = {}
+        self._force_values: list[list[float]] | None = None
         self.lateral_slip_velocity = {"rear": 0.0, "front": 0.0}
         self.power = 0.0
         self.power_parts = {"rolling": 0.0, "slip": 0.0, "vertical": 0.0}
@@ -188,9 +189,8 @@ class TyreContactLoad:
         (rear.slip_force, rear.slip_aligning_moment), (
             front.slip_force, front.slip_aligning_moment) = lags.tolist()
         total_power = rolling_power = slip_power = vertical_power = 0.0
-        for wheel, values, wrench, out in zip(WHEELS, forces.tolist(), wrenches.tolist(),
-                                              outputs.tolist()):
-            self.forces[wheel] = forces_record(values)
+        self._force_values = forces.tolist()
+        for wheel, wrench, out in zip(WHEELS, wrenches.tolist(), outputs.tolist()):
             self.lateral_slip_velocity[wheel] = out[LATERAL_SLIP]
             if out[TOUCHING] == 0.0:
                 continue
@@ -203,6 +203,16 @@ class TyreContactLoad:
         self.power = total_power
         self.power_parts = {"rolling": rolling_power, "slip": slip_power,
                             "vertical": vertical_power}
+
+    @property
+    def forces(self) -> dict[str, TyreForces]:
+        """{wheel: ``TyreForces``} of the last ``apply`` (empty before the first), built
+        from the kernel's values when first asked for after each ``apply``."""
+        if self._force_values is not None:
+            self._forces = {wheel: forces_record(values)
+                            for wheel, values in zip(WHEELS, self._force_values)}
+            self._force_values = None
+        return self._forces
 
     def _kernel_arrays(self, plant: Any) -> tuple[Any, ...]:
         """The parameters and buffers of ``tyre_kernel.tyre_pair`` (rear row, front row),
