@@ -152,10 +152,13 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self._wheel_rows = np.array([self._node_index[f"{w}_wheel"] for w in WHEELS],
                                     dtype=np.int64)
         self._wheel_radii = np.array([self.wheel_radius[w] for w in WHEELS])
-        self.rolling = RollingContacts(
-            self.skeleton, self.wheel_nodes, self.wheel_radius, self.road,
-            (lambda: (self._all_poses(), self._all_jacobians())) if self.chain.exact
-            else None)
+        compiled_reads = ((lambda: (self._all_poses(), self._all_jacobians()))
+                          if self.chain.exact else None)
+        # The rolling rows need only the wheels' Jacobians: the whole compiled read pays
+        # for itself where the jointed rider's body reads make it anyway.
+        self.rolling = RollingContacts(self.skeleton, self.wheel_nodes, self.wheel_radius,
+                                       self.road,
+                                       compiled_reads if options.rider_joints else None)
         """The rolling contacts (in the constraints with ``contact="rolling"``; their rows
         also give a tyre plant's initial velocities)."""
         self.transmission: Transmission | None = None
@@ -167,7 +170,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
         them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""
         if options.rider_joints:
             self.body_reads = BodyReads(self.skeleton, lambda: self._version,
-                                        self.rolling.compiled)
+                                        compiled_reads)
         self.rider: RiderConstraints | None = None
         if options.rider_joints:
             self.rider = RiderConstraints(self, hold_lean=options.hold_lean)
