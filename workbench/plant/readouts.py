@@ -14,26 +14,25 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.errors import ModelError
 from .body_forces import body_twist, three_floats
-from .contact import CONTACT_ITERATIONS, ContactValues, WheelContact
-from .initial_state import heading_vector
+from .contact_readouts import PlantContacts
 from .road_surface import FlatRoad
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
 from .state import COORDINATES, PlantState
 
 if TYPE_CHECKING:
     from .body_forces import PendingWrenches
+    from .chain_poses import ChainPoses
     from .constraints import RollingContacts
     from .dynamics import PlantDynamics
     from .road_surface import RoadSurface
     from .skeleton import PlantSkeleton
 
-WHEELS = ("rear", "front")
 NAMED_DOFS = {"steer": "steer", "rear_hub": "rear_wheel", "front_hub": "front_wheel",
               "crank": "crank"}
 """Skeleton joint name -> its name among the plant state's coordinates."""
 
 
-class PlantReadouts:
+class PlantReadouts(PlantContacts):
     """The readouts of ``BicyclePlant`` (module docstring)."""
 
     skeleton: dart.dynamics.Skeleton
@@ -54,10 +53,12 @@ class PlantReadouts:
     _pose_cache: dict[Any, Any]
     _node_dofs: dict[str, NDArray[np.int64]]
     _world: Any
-    _contacts_cache: tuple[int, list[WheelContact]]
-    _values_cache: tuple[int, list[ContactValues]]
     _crank_angle: float
     _wrenches: "PendingWrenches"
+    chain: "ChainPoses"
+    _node_index: dict[str, int]
+    _wheel_rows: NDArray[np.int64]
+    _wheel_radii: NDArray[np.float64]
 
     def _node_of(self, body_name: str) -> dart.dynamics.BodyNode:
         node_name = self.built.body_node.get(body_name)
@@ -77,13 +78,38 @@ class PlantReadouts:
 
     def _pose(self, node_name: str) -> NDArray[np.float64]:
         """4 x 4 world pose of a body node at the current step, cached until the state
-        changes (the state changes only through ``reset`` and ``step``)."""
+        changes (the state changes only through ``reset`` and ``step``): every node's from
+        the positions in one compiled call (``chain_poses``, DART's to rounding) where the
+        skeleton's joints allow, else DART's ``getTransform``."""
         cache = self._step_cache()
         pose = cache.get(node_name)
         if pose is None:
-            pose = self.built.nodes[node_name].node.getTransform().matrix()
+            chain = self.chain
+            if chain.exact:
+                pose = self._all_poses()[self._node_index[node_name]]
+            else:
+                pose = self.built.nodes[node_name].node.getTransform().matrix()
             cache[node_name] = pose
         return pose
+
+    def _reads(self) -> tuple[NDArray[np.float64], ...]:
+        """What a step reads of the state, from q and q' in one compiled call
+        (``chain_poses.state_reads``: every node's pose, Jacobian and twist, the mass centre,
+        the wheels' contact rows on a flat road), cached until the state changes (only
+        where ``chain.exact``)."""
+        cache = self._step_cache()
+        reads = cache.get("reads")
+        if reads is None:
+            road = self.road
+            reads = cache["reads"] = self.chain.read(
+                self.positions(), self.velocities(), self._wheel_rows, self._wheel_radii,
+                road.elevation if isinstance(road, FlatRoad) else math.nan)
+        return reads
+
+    def _all_poses(self) -> NDArray[np.float64]:
+        """Every body node's 4 x 4 world pose (skeleton order) from ``chain_poses``, cached
+        until the state changes (only where ``chain.exact``)."""
+        return self._reads()[0]
 
     def _origin(self, node_name: str) -> tuple[float, float, float]:
         """World position of a body node's origin (floats), cached until the state changes."""
@@ -98,7 +124,8 @@ class PlantReadouts:
     def _world_jacobian(self, node_name: str) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         """DART's 6 x k world Jacobian of a body node's origin over the k dofs it depends on
         (rows: angular, then linear velocity) and those dofs' skeleton indices, cached until
-        the state changes."""
+        the state changes: from ``chain_poses`` (DART's to rounding) where the skeleton's
+        joints allow, else DART's ``getJacobian``."""
         cache = self._step_cache()
         key = ("jacobian", node_name)
         entry = cache.get(key)
@@ -109,8 +136,19 @@ class PlantReadouts:
                 dofs = self._node_dofs[node_name] = np.array(
                     [node.getDependentGenCoordIndex(i)
                      for i in range(node.getNumDependentGenCoords())], dtype=np.int64)
-            entry = cache[key] = (node.getJacobian(self._world), dofs)
+            if self.chain.exact:
+                jacobian = np.ascontiguousarray(
+                    self._all_jacobians()[self._node_index[node_name], :, :dofs.size])
+            else:
+                jacobian = node.getJacobian(self._world)
+            entry = cache[key] = (jacobian, dofs)
         return entry
+
+    def _all_jacobians(self) -> NDArray[np.float64]:
+        """Every body node's world Jacobian (nodes x 6 x max k, ``chain.dofs`` columns) from
+        ``chain_poses.chain_jacobians``, cached until the state changes (only where
+        ``chain.exact``)."""
+        return self._reads()[1]
 
     def velocities(self) -> NDArray[np.float64]:
         """The skeleton's generalised velocities q' (DART's order), read once a state (the
@@ -146,13 +184,18 @@ class PlantReadouts:
 
     def _twist(self, node_name: str) -> tuple[float, float, float, float, float, float]:
         """(w, v_o) of a body node in world axes from its per-state Jacobian
-        (``body_forces.body_twist``), cached until the state changes."""
+        (``body_forces.body_twist``, or its sums in ``_reads``), cached until the state
+        changes."""
         cache = self._step_cache()
         key = ("twist", node_name)
         twist = cache.get(key)
         if twist is None:
-            jacobian, dofs = self._world_jacobian(node_name)
-            twist = cache[key] = body_twist(jacobian, dofs, self.velocities())
+            if self.chain.exact:
+                twist = cache[key] = tuple(
+                    self._reads()[2][self._node_index[node_name]].tolist())
+            else:
+                jacobian, dofs = self._world_jacobian(node_name)
+                twist = cache[key] = body_twist(jacobian, dofs, self.velocities())
         return twist
 
     # ------------------------------------------------------------------ named state
@@ -258,9 +301,13 @@ class PlantReadouts:
         cache = self._step_cache()
         speed = cache.get("speed")
         if speed is None:
-            speed = float(self.velocities()[3:6]
-                          @ heading_vector(self._pose("rear_frame")))
-            cache["speed"] = speed
+            # v . h in floats, h = (f_x, f_y, 0) / |(f_x, f_y)| (``heading_vector``; numpy's
+            # dot on 3-vectors costs microseconds and may fuse multiply-adds).
+            pose = self._pose("rear_frame")
+            fx, fy = float(pose[0, 0]), float(pose[1, 0])
+            vx, vy = self.velocities()[3:5].tolist()
+            norm = math.sqrt(fx * fx + fy * fy)
+            speed = cache["speed"] = vx * (fx / norm) + vy * (fy / norm)
         return speed
 
     @property
@@ -272,16 +319,6 @@ class PlantReadouts:
         if point is None:
             point = cache["position"] = np.array(self.ground_point())
         return point.copy()
-
-    def ground_point(self, wheel: str = "rear") -> tuple[float, float, float]:
-        """A wheel's contact point (x, y, z) in world axes (m) as floats, cached for the
-        current state (``position`` is the rear one as an array)."""
-        cache = self._step_cache()
-        key = ("ground_point", wheel)
-        point = cache.get(key)
-        if point is None:
-            point = cache[key] = self._rim_contact(wheel)[0]
-        return point
 
     @property
     def rear_wheel_rate(self) -> float:
@@ -346,86 +383,23 @@ class PlantReadouts:
 
     def centre_of_mass(self) -> NDArray[np.float64]:
         """Centre of mass of the whole system (m, world axes)."""
-        return np.asarray(self.skeleton.getCOM(), dtype=float)
+        return np.array(self.centre_of_mass_values())
 
-    def wheel_contacts(self) -> list[WheelContact]:
-        """Knife-edge contact geometry and material contact velocity of each wheel (computed
-        once per step; the records are shared, do not modify them)."""
-        if self._contacts_cache[0] == self._version:
-            return list(self._contacts_cache[1])
-        contacts = [values.record() for values in self.wheel_contact_values()]
-        self._contacts_cache = (self._version, contacts)
-        return list(contacts)
-
-    def wheel_contact_values(self) -> list[ContactValues]:
-        """``wheel_contacts`` as Python floats (``contact.ContactValues``), computed once per
-        step (the per-step readers' form; the list is shared, do not modify it)."""
-        if self._values_cache[0] == self._version:
-            return self._values_cache[1]
-        values = [self._wheel_contact(wheel) for wheel in WHEELS]
-        self._values_cache = (self._version, values)
-        return values
-
-    def _rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
-        """(contact point p, road normal n, axis a, centre c) of a wheel as floats: the rim
-        point lowest along the road normal (``contact.contact_point``'s equations; on a
-        curved road the normal found at the point by the same fixed-point iteration), cached
-        until the state changes."""
+    def centre_of_mass_values(self) -> tuple[float, float, float]:
+        """``centre_of_mass`` as floats, cached for the current state: from the compiled
+        poses (``chain_poses.centre_of_mass``, DART's ``getCOM`` to rounding) where they
+        stand in for DART's, else DART's."""
         cache = self._step_cache()
-        key = ("rim", wheel)
-        found = cache.get(key)
-        if found is None:
-            found = cache[key] = self._find_rim_contact(wheel)
-        return found
-
-    def _find_rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
-        """``_rim_contact`` computed."""
-        radius = self.wheel_radius[wheel]
-        road = self.road
-        (_, ax, _, cx), (_, ay, _, cy), (_, az, _, cz), _ = self._pose(f"{wheel}_wheel").tolist()
-
-        def rim_point(nx: float, ny: float, nz: float) -> tuple[float, float, float]:
-            dot = nx * ax + ny * ay + nz * az
-            wx, wy, wz = nx - dot * ax, ny - dot * ay, nz - dot * az
-            scale = radius / math.sqrt(wx * wx + wy * wy + wz * wz)
-            return cx - scale * wx, cy - scale * wy, cz - scale * wz
-
-        def normal_at(x: float, y: float) -> tuple[float, float, float]:
-            sx, sy = road.slope(x, y)
-            norm = math.sqrt(sx * sx + sy * sy + 1.0)
-            return -sx / norm, -sy / norm, 1.0 / norm
-
-        if isinstance(road, FlatRoad):
-            nx, ny, nz = 0.0, 0.0, 1.0
-        else:
-            nx, ny, nz = normal_at(cx, cy)
-            for _ in range(CONTACT_ITERATIONS):
-                px, py, _ = rim_point(nx, ny, nz)
-                nx, ny, nz = normal_at(px, py)
-        return rim_point(nx, ny, nz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz)
-
-    def _wheel_contact(self, wheel: str) -> ContactValues:
-        """One wheel's ``ContactValues`` (``contact.py``'s equations in Python floats: numpy
-        costs more per call on 3-vectors than the arithmetic): the point of ``_rim_contact``,
-        the material point's velocity v_c + w x (p - c) (w, v_c = J q' from the wheel
-        node's per-state Jacobian, which its tyre wrench uses too), the wheel frame f = unit(a x n),
-        l = n x f, the camber asin(a . n)."""
-        road = self.road
-        (px, py, pz), (nx, ny, nz), (ax, ay, az), (cx, cy, cz) = self._rim_contact(wheel)
-        wx_, wy_, wz_, vx, vy, vz = self._twist(f"{wheel}_wheel")
-        dx, dy, dz = px - cx, py - cy, pz - cz
-        fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
-        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-        fx, fy, fz = fx / norm, fy / norm, fz / norm
-        return ContactValues(
-            wheel=wheel, point=(px, py, pz), normal=(nx, ny, nz), forward=(fx, fy, fz),
-            lateral=(ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx),
-            contact_velocity=(vx + wy_ * dz - wz_ * dy, vy + wz_ * dx - wx_ * dz,
-                              vz + wx_ * dy - wy_ * dx),
-            spin_rate=wx_ * ax + wy_ * ay + wz_ * az,
-            camber=math.asin(max(-1.0, min(1.0, ax * nx + ay * ny + az * nz))),
-            penetration=(road.height(px, py) - pz) * nz, body=f"{wheel}_wheel",
-            angular_velocity=(wx_, wy_, wz_))
+        centre = cache.get("centre_of_mass")
+        if centre is None:
+            if self.chain.exact:
+                x, y, z = self._reads()[3].tolist()
+                centre = (x, y, z)
+            else:
+                x, y, z = self.skeleton.getCOM().tolist()
+                centre = (x, y, z)
+            cache["centre_of_mass"] = centre
+        return centre
 
     def body_centre(self, body_name: str) -> NDArray[np.float64]:
         """Centre of mass (world axes) of a model body, or of a plant body node (a node's
