@@ -138,6 +138,11 @@ def band_column(speeds: np.ndarray, stable: tuple[float, float] | None, top: flo
     return grid, band
 
 
+DRAWN_STRIDE = 2
+"""The plot draws every second speed of the sweep (0.1 m/s of the 0.05 m/s grid; the curves
+are smooth at that scale, the marker speeds and the band's edges are inserted exactly), which
+halves every resend of its columns."""
+
 SPEED_MARKER_STEP = 0.2
 """m/s the current speed must move before the eigenvalue plot's marker is redrawn (2 % of the
 plot's 0-10 m/s; the readout shows the speed itself)."""
@@ -185,7 +190,8 @@ class EigenPlot:
             return tuple(np.zeros(2) for _ in range(len(self.handle.series)))
         marks = [result.weave_speed, result.capsize_speed, self.speed]
         extra = [v for v in marks if v is not None and math.isfinite(v)]
-        speeds, band = band_column(np.unique(np.concatenate([result.speeds, extra])),
+        grid = np.append(result.speeds[::DRAWN_STRIDE], result.speeds[-1])
+        speeds, band = band_column(np.unique(np.concatenate([grid, extra])),
                                    result.stable_range, Y_RANGE[1], Y_RANGE[0])
         real = result.eigenvalues.real
         lines = [np.interp(speeds, result.speeds, real[:, k]) for k in range(4)]
