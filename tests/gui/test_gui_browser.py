@@ -129,13 +129,18 @@ def test_page_loads_only_from_localhost_and_shows_the_controls(browser, workbenc
 
 @pytest.mark.slow  # about 29 s (a browser sequence): CI runs it, `pytest -m slow`
 def test_scene_holds_one_ellipsoid_per_body(browser, workbench, pages):
+    """The page holds the bodies' batched ellipsoid mesh, one instance per body (and the
+    wheels' rings and the steer axis as nodes of their own)."""
     page = open_page(browser, workbench)
     names = wait_for(lambda: [n for n in page.evaluate(
-        "Object.keys(window.__viserMutable.nodeRefFromName)") if n.endswith("/ellipsoid")],
-        timeout=20.0)
-    bodies = {body.name for body in workbench.simulation.bodies}
-    assert {name.split("/")[-2] for name in names} == bodies
-    assert len(names) == len(bodies) == 4
+        "Object.keys(window.__viserMutable.nodeRefFromName)")
+        if n.endswith(("/ellipsoids", "/ring", "/steer_axis"))], timeout=20.0)
+    assert sorted(n.split("/")[-1] for n in names) == ["ellipsoids", "ring", "ring",
+                                                       "steer_axis"]
+    scene = workbench.shared.scene
+    assert [body.name for body in scene.bodies] == \
+        [body.name for body in workbench.simulation.bodies]
+    assert len(scene.ellipsoids.batched_positions) == len(scene.bodies) == 4
 
 
 @pytest.mark.slow  # about 30 s (a browser sequence): CI runs it, `pytest -m slow`

@@ -58,13 +58,6 @@ def fresh_bench():
     workbench.stop()
 
 
-def rotation(wxyz) -> np.ndarray:
-    w, x, y, z = (float(v) for v in wxyz)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
 def test_every_lesson_sets_up_its_scenario_model_and_settings(bench):
     """Opening each lesson posts its model, scenario and settings; the simulation applies them
     and the Scenario menu shows the scenario (the two-mass-skate lesson's model goes to the
@@ -130,8 +123,8 @@ def test_weave_animation_moves_roll_and_steer_in_the_eigenvector_ratio(bench):
     their amplitudes is the eigenvector's |steer/roll| = 1.2979 within 5 %. Stop resumes."""
     bench.events.post(SetModel(load_model("benchmark")))
     wait_for(lambda: bench.simulation.model.name == load_model("benchmark").name)
-    wait_for(lambda: set(bench.shared.scene.body_frames) == {"rear_frame", "front_frame",
-                                                             "rear_wheel", "front_wheel"})
+    wait_for(lambda: {b.name for b in bench.shared.scene.bodies} == {
+        "rear_frame", "front_frame", "rear_wheel", "front_wheel"})
     modes, scene = bench.shared.modes, bench.shared.scene
     lam = bench.simulation.model.benchmark.lam
     modes.animate("weave", 5.0)
@@ -149,8 +142,8 @@ def test_weave_animation_moves_roll_and_steer_in_the_eigenvector_ratio(bench):
 
     deadline = time.monotonic() + 15.0
     while time.monotonic() < deadline and not (samples and peaks_seen()):
-        rear, front = scene.body_frames["rear_frame"], scene.body_frames["front_frame"]
-        samples.append(roll_steer_of(rotation(rear.wxyz), rotation(front.wxyz), lam))
+        samples.append(roll_steer_of(scene.drawn_rotation("rear_frame"),
+                                     scene.drawn_rotation("front_frame"), lam))
         time.sleep(1 / 60)
     roll, steer = np.abs(np.array(samples)).max(axis=0)
     assert roll == pytest.approx(math.radians(ROLL_AMPLITUDE_DEG), rel=0.05)

@@ -148,8 +148,8 @@ def test_animate_weave_at_5_mps_moves_roll_and_steer(browser, bench, pages):
     lam = benchmark.benchmark.lam
     traced = []
     for _ in range(180):  # 3 s: more than one period of the slowed clip (2 s)
-        rear, front = scene.body_frames["rear_frame"], scene.body_frames["front_frame"]
-        traced.append(roll_steer_of(rotation(rear.wxyz), rotation(front.wxyz), lam))
+        traced.append(roll_steer_of(scene.drawn_rotation("rear_frame"),
+                                    scene.drawn_rotation("front_frame"), lam))
         time.sleep(1 / 60)
     traced = np.array(traced)
     assert np.ptp(traced, axis=0).min() > math.radians(5.0)  # both roll and steer move

@@ -157,8 +157,8 @@ def test_the_pinned_ghost_takes_the_live_bicycles_lean_and_steer(presenter):
         def both():
             ghost = {name: rotation(node.wxyz) @ axes.T
                      for name, (_, axes, node) in pin.ghost_bodies.items()}
-            live = {name: rotation(frame.wxyz) for name, frame in
-                    session.scene.body_frames.items()}
+            live = {name: session.scene.drawn_rotation(name)
+                    for name in ("rear_frame", "front_frame")}
             return (roll_steer_of(ghost["rear_frame"], ghost["front_frame"], lam),
                     roll_steer_of(live["rear_frame"], live["front_frame"], lam))
         return session.write(both)
@@ -264,6 +264,7 @@ def test_lesson_c_animates_the_two_mass_skates_own_weave_on_a_drawing_of_it(pres
     assert expected.steer_to_roll == pytest.approx(0.540, abs=0.005)
     assert "Two-mass-skate" in modes.summary.content and "drawing" in modes.summary.content
     wait_for(lambda: modes.drawing is not None and modes.drawing.drawn)
+    assert not session.scene.ellipsoids.visible
     assert not any(frame.visible for frame in session.scene.body_frames.values())
     samples = []
     end = time.monotonic() + CLIP_SECONDS + 0.5  # one whole loop of the clip
@@ -275,6 +276,7 @@ def test_lesson_c_animates_the_two_mass_skates_own_weave_on_a_drawing_of_it(pres
     assert steer / roll == pytest.approx(expected.steer_to_roll, rel=0.05)
     modes.stop()
     wait_for(lambda: modes.drawing is None and not session.scene.held)
+    assert session.scene.ellipsoids.visible
     assert all(frame.visible for frame in session.scene.body_frames.values())
     session.lessons.open("a_self_stability")
     presenter.events.post(SetValue("launch_speed", 5.0))

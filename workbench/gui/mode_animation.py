@@ -195,9 +195,7 @@ class ModeAnimation:
         self.frames_shown += 1
 
     def _show_plant(self, visible: bool) -> None:
-        for frame in self.scene.body_frames.values():
-            frame.visible = visible
-        self.scene.com.visible = visible
+        self.scene.show_bodies(visible)
 
     def _remove_drawing(self) -> None:
         if self.drawing is not None:

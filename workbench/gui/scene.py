@@ -1,12 +1,16 @@
 """The 3D scene: every rigid body as its inertia ellipsoid, wheel rings, the steer axis, the
 ensemble centre of mass, tyre force arrows and the ground, written from snapshots.
 
-Each body is a scene frame ``/world/bicycle/NAME`` placed at its centre of mass with the
-body's rotation from the reference configuration; under it ``ellipsoid`` is the uniform solid
-ellipsoid with the body's mass and principal moments (paper Fig. 1), aligned with its
-principal axes. Following the bicycle moves ``/world`` (the whole scene) under
-the camera instead of moving the camera, so the user's orbit, zoom and pan are never
-overridden.
+Each body is drawn as the uniform solid ellipsoid with its mass and principal moments (paper
+Fig. 1), at its centre of mass, aligned with its principal axes: one instance of the batched
+mesh ``/world/bicycle/ellipsoids`` (viser draws the instances of one mesh in one call, and a
+frame moves them all with two writes, their positions and orientations). Writing 30 bodies
+as 30 nodes took 64 writes a frame, each compared with the old value by viser: about 13 ms
+of the event loop a frame for road59, the most of a session's drawing. A body that carries a
+drawing of its own (a wheel's ring, the steer axis) also has a scene frame
+``/world/bicycle/NAME``, moved with it. ``drawn_rotation(name)`` reads back any body's drawn
+rotation. Following the bicycle moves ``/world`` (the whole scene) under the camera instead
+of moving the camera, so the user's orbit, zoom and pan are never overridden.
 """
 
 from __future__ import annotations
@@ -102,6 +106,21 @@ def quaternions_wxyz(rotations: NDArray[np.float64]) -> NDArray[np.float64]:
     return out.reshape(r.shape[:-2] + (4,))
 
 
+def quaternion_products(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Hamilton products a b of unit quaternions (w, x, y, z), shape (n, 4): the rotation b,
+    then a (as rotation matrices, R(a b) = R(a) R(b))."""
+    aw, ax, ay, az = a.T
+    bw, bx, by, bz = b.T
+    return np.stack([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw], axis=1)
+
+
+ELLIPSOID = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
+"""The unit sphere every body's ellipsoid instance scales to its semi-axes."""
+
+
 def ring_points(radius: float, n: int = 48) -> NDArray[np.float64]:
     """Line segments (n, 2, 3) of a circle of ``radius`` in the x-z plane (a wheel's plane)."""
     angles = np.linspace(0.0, 2 * math.pi, n + 1)
@@ -130,7 +149,16 @@ class Scene:
             "/world/bicycle/tyre_forces", points=np.zeros((2, 2, 3)), colors=(220, 0, 180),
             thickness=0.02, visible=False)
         self.body_frames: dict[str, Any] = {}
+        """Frames of the bodies that carry a drawing of their own (wheel rings, steer axis)."""
         self.bodies: list[RigidBody] = []
+        self.ellipsoids: Any = None
+        """The batched mesh: one ellipsoid instance per body of ``bodies``, in their order."""
+        self._principal = np.zeros((0, 4))
+        """Each body's principal axes as a quaternion (the instance's rotation in the body)."""
+        self._drawn_wxyz = np.zeros((0, 4))
+        """Each body's drawn rotation (w, x, y, z), in the order of ``bodies``."""
+        self._drawn_position = np.zeros((0, 3))
+        """Each body's drawn position (m, relative to ``/world/bicycle``)."""
         self.ground_height = 0.0
         """Height (m) of the ground grid: 0, or just below the lowest point of a course."""
         self.course: Any = None
@@ -183,33 +211,45 @@ class Scene:
         self.course = course
 
     def set_model(self, model: Model, bodies: list[RigidBody]) -> None:
-        """(Re)create the body nodes for ``bodies`` of ``model`` (after a geometry change).
-
-        Each body is a frame ``/world/bicycle/NAME`` holding its ``ellipsoid`` (aligned with
-        the principal axes, scaled to the semi-axes); wheels also hold a ``ring`` and the
-        first front-frame body the ``steer_axis``.
-        """
+        """(Re)draw ``bodies`` of ``model`` (after a geometry change): one ellipsoid instance
+        each (aligned with the principal axes, scaled to the semi-axes, coloured by group),
+        and frames ``/world/bicycle/NAME`` for the wheels (their ``ring``) and the first
+        front-frame body (the ``steer_axis``)."""
         for frame in self.body_frames.values():
             frame.remove()
+        if self.ellipsoids is not None:
+            self.ellipsoids.remove()
         self.body_frames = {}
         self.bodies = list(bodies)
         p = model.benchmark
+        principal = [principal_frame(body) for body in self.bodies]
+        self._principal = quaternions_wxyz(np.array([axes for _, axes in principal])
+                                           ).reshape(-1, 4)
+        self._drawn_wxyz = np.tile([1.0, 0.0, 0.0, 0.0], (len(self.bodies), 1))
+        self._drawn_position = np.array([body.com for body in self.bodies],
+                                        dtype=float).reshape(-1, 3)
+        self.ellipsoids = self.api.add_batched_meshes_simple(
+            "/world/bicycle/ellipsoids", ELLIPSOID.vertices, ELLIPSOID.faces,
+            batched_wxyzs=self._principal,
+            batched_positions=self._drawn_position,
+            batched_scales=np.array([semi for semi, _ in principal], dtype=float),
+            batched_colors=np.array([GROUP_COLOURS.get(body.group, (128, 128, 128))
+                                     for body in self.bodies], dtype=np.uint8),
+            opacity=0.85, cast_shadow=False, receive_shadow=False, lod="off")
         steer_axis_drawn = False
         for body in self.bodies:
+            wheel = body.group in ("rear_wheel", "front_wheel")
+            steer_axis = body.group == "front_frame" and not steer_axis_drawn
+            if not (wheel or steer_axis):
+                continue
             frame = self.api.add_frame(f"/world/bicycle/{body.name}", show_axes=False,
-                                                position=tuple(body.com))
-            semi_axes, axes = principal_frame(body)
-            self.api.add_icosphere(
-                f"/world/bicycle/{body.name}/ellipsoid", radius=1.0,
-                color=GROUP_COLOURS.get(body.group, (128, 128, 128)),
-                scale=tuple(float(a) for a in semi_axes), wxyz=tuple(quaternions_wxyz(axes)),
-                subdivisions=3, opacity=0.85, cast_shadow=False, receive_shadow=False)
-            if body.group in ("rear_wheel", "front_wheel"):
+                                       position=tuple(body.com))
+            if wheel:
                 radius = p.rR if body.group == "rear_wheel" else p.rF
                 self.api.add_line_segments(
                     f"/world/bicycle/{body.name}/ring", points=ring_points(radius),
                     colors=(30, 30, 30), thickness=0.012)
-            elif body.group == "front_frame" and not steer_axis_drawn:
+            else:
                 axis = np.array([-math.sin(p.lam), 0.0, math.cos(p.lam)])
                 bottom = np.array([p.w + p.c, 0.0, 0.0]) - 0.1 * axis
                 top = bottom + 1.25 / math.cos(p.lam) * axis
@@ -220,16 +260,50 @@ class Scene:
                 steer_axis_drawn = True
             self.body_frames[body.name] = frame
 
+    def drawn_rotation(self, name: str) -> NDArray[np.float64]:
+        """The rotation matrix (3, 3) body ``name`` is drawn in (its frame's, as last
+        written by ``update`` or ``show_poses``)."""
+        k = next(k for k, body in enumerate(self.bodies) if body.name == name)
+        w, x, y, z = self._drawn_wxyz[k]
+        return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                         [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                         [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+    def show_bodies(self, visible: bool) -> None:
+        """Show or hide the bodies (ellipsoids, rings, steer axis) and the centre of mass."""
+        if self.ellipsoids is not None:
+            self.ellipsoids.visible = visible
+        for frame in self.body_frames.values():
+            frame.visible = visible
+        self.com.visible = visible
+
+    def _draw_bodies(self, names: Any, positions: NDArray[np.float64],
+                     wxyzs: NDArray[np.float64]) -> None:
+        """Put bodies ``names`` at ``positions`` (relative to ``/world/bicycle``) with
+        rotations ``wxyzs``; the others stay where they are drawn."""
+        index = {body.name: k for k, body in enumerate(self.bodies)}
+        for name, position, wxyz in zip(names, positions, wxyzs):
+            k = index.get(name)
+            if k is not None:
+                self._drawn_position[k] = position
+                self._drawn_wxyz[k] = wxyz
+            frame = self.body_frames.get(name)
+            if frame is not None:
+                frame.position = position
+                frame.wxyz = wxyz
+        self.ellipsoids.batched_positions = self._drawn_position.copy()
+        self.ellipsoids.batched_wxyzs = quaternion_products(self._drawn_wxyz, self._principal)
+
     def show_poses(self, poses: dict[str, tuple[Any, Any]]) -> None:
         """Hold the bodies at ``poses`` (name -> (position relative to ``/world/bicycle``,
         rotation), e.g. ``workbench.reduced.mode_poses.linear_poses``) until ``release``."""
         self.held = True
         self.forces.visible = False
-        for name, (position, rotation) in poses.items():
-            frame = self.body_frames.get(name)
-            if frame is not None:
-                frame.position = np.asarray(position, dtype=float)
-                frame.wxyz = quaternions_wxyz(np.asarray(rotation, dtype=float))
+        if poses and self.ellipsoids is not None:
+            names = list(poses)
+            self._draw_bodies(names, np.array([poses[n][0] for n in names], dtype=float),
+                              quaternions_wxyz(np.array([poses[n][1] for n in names],
+                                                        dtype=float)).reshape(-1, 4))
 
     def release(self) -> None:
         """Let ``update`` draw the simulation's snapshots again."""
@@ -251,12 +325,10 @@ class Scene:
         origin = np.array([position[0], position[1],
                            position[2] if position.size > 2 else 0.0])
         self.bicycle.position = origin
-        wxyzs = quaternions_wxyz(snapshot.body_rotations)
-        for name, position, wxyz in zip(snapshot.body_names, snapshot.body_positions, wxyzs):
-            frame = self.body_frames.get(name)
-            if frame is not None:
-                frame.position = position - origin
-                frame.wxyz = wxyz
+        if self.ellipsoids is not None:
+            self._draw_bodies(snapshot.body_names,
+                              np.asarray(snapshot.body_positions, dtype=float) - origin,
+                              quaternions_wxyz(snapshot.body_rotations).reshape(-1, 4))
         self.com.position = snapshot.centre_of_mass - origin
         forces = snapshot.contact_forces
         if forces.size and np.any(np.abs(forces) > 1e-9):
