@@ -102,3 +102,28 @@ def test_the_bicycle_frame_rides_at_the_road_height_and_the_camera_follows_it(cl
     scene.root.position = (0.0, 0.0, 0.0)
     scene.update(snap)
     assert drawn(scene, scene.bicycle) == pytest.approx(snap.position, abs=1e-4)
+
+
+def test_a_geometry_change_resizes_the_ellipsoids_without_sending_the_mesh_again(scene):
+    """The bodies are one batched mesh, an instance per body at its semi-axes
+    (``principal_frame``); a new model with as many bodies (a geometry or mass change) keeps
+    the mesh node and changes the instances' sizes only (the mesh, 6 KB, is sent once)."""
+    from dataclasses import replace
+
+    from workbench.gui.scene import principal_frame
+    from workbench.gui.simulation import model_bodies
+
+    model = load_model("benchmark")
+    bodies = model_bodies(model)
+    scene.set_model(model, bodies)
+    mesh = scene.ellipsoids
+    assert len(mesh.batched_positions) == len(bodies) == 4
+    heavier = [replace(b, inertia=4.0 * np.asarray(b.inertia)) if b.name == "rear_frame"
+               else b for b in bodies]
+    scene.set_model(model, heavier)
+    assert scene.ellipsoids is mesh
+    expected = np.array([principal_frame(b)[0] for b in heavier])
+    assert np.asarray(mesh.batched_scales) == pytest.approx(expected, rel=1e-6)
+    rear = [b.name for b in heavier].index("rear_frame")
+    assert np.asarray(mesh.batched_scales)[rear] == pytest.approx(
+        2.0 * principal_frame(bodies[rear])[0], rel=1e-6)  # 4x the moments: 2x the axes

@@ -117,8 +117,9 @@ def quaternion_products(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArr
                      aw * bz + ax * by - ay * bx + az * bw], axis=1)
 
 
-ELLIPSOID = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
-"""The unit sphere every body's ellipsoid instance scales to its semi-axes."""
+ELLIPSOID = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+"""The unit sphere every body's ellipsoid instance scales to its semi-axes (320 faces, sent
+once: a 6 KB message; 1280 faces took 25 KB)."""
 
 
 def ring_points(radius: float, n: int = 48) -> NDArray[np.float64]:
@@ -212,13 +213,16 @@ class Scene:
 
     def set_model(self, model: Model, bodies: list[RigidBody]) -> None:
         """(Re)draw ``bodies`` of ``model`` (after a geometry change): one ellipsoid instance
-        each (aligned with the principal axes, scaled to the semi-axes, coloured by group),
+        each (aligned with the principal axes, scaled to the semi-axes, coloured by group; the
+        mesh is sent again only when the number of bodies changes),
         and frames ``/world/bicycle/NAME`` for the wheels (their ``ring``) and the first
         front-frame body (the ``steer_axis``)."""
         for frame in self.body_frames.values():
             frame.remove()
-        if self.ellipsoids is not None:
+        same_count = self.ellipsoids is not None and len(bodies) == len(self.bodies)
+        if self.ellipsoids is not None and not same_count:
             self.ellipsoids.remove()
+            self.ellipsoids = None
         self.body_frames = {}
         self.bodies = list(bodies)
         p = model.benchmark
@@ -228,14 +232,20 @@ class Scene:
         self._drawn_wxyz = np.tile([1.0, 0.0, 0.0, 0.0], (len(self.bodies), 1))
         self._drawn_position = np.array([body.com for body in self.bodies],
                                         dtype=float).reshape(-1, 3)
-        self.ellipsoids = self.api.add_batched_meshes_simple(
-            "/world/bicycle/ellipsoids", ELLIPSOID.vertices, ELLIPSOID.faces,
-            batched_wxyzs=self._principal,
-            batched_positions=self._drawn_position,
-            batched_scales=np.array([semi for semi, _ in principal], dtype=float),
-            batched_colors=np.array([GROUP_COLOURS.get(body.group, (128, 128, 128))
-                                     for body in self.bodies], dtype=np.uint8),
-            opacity=0.85, cast_shadow=False, receive_shadow=False, lod="off")
+        scales = np.array([semi for semi, _ in principal], dtype=float)
+        colours = np.array([GROUP_COLOURS.get(body.group, (128, 128, 128))
+                            for body in self.bodies], dtype=np.uint8)
+        if self.ellipsoids is None:
+            self.ellipsoids = self.api.add_batched_meshes_simple(
+                "/world/bicycle/ellipsoids", ELLIPSOID.vertices, ELLIPSOID.faces,
+                batched_wxyzs=self._principal, batched_positions=self._drawn_position.copy(),
+                batched_scales=scales, batched_colors=colours, opacity=0.85,
+                cast_shadow=False, receive_shadow=False, lod="off")
+        else:  # a geometry change: the same bodies, new sizes (no mesh sent again)
+            self.ellipsoids.batched_scales = scales
+            self.ellipsoids.batched_colors = colours
+            self.ellipsoids.batched_positions = self._drawn_position.copy()
+            self.ellipsoids.batched_wxyzs = self._principal.copy()
         steer_axis_drawn = False
         for body in self.bodies:
             wheel = body.group in ("rear_wheel", "front_wheel")
