@@ -248,13 +248,18 @@ class Simulation:
 
     def reset(self) -> None:
         """Launch the scenario: upright at ``launch_speed`` with ``launch_roll_rate`` (the
-        self-stability push), or at the course's start on a time trial."""
+        self-stability push), or at the course's start on a time trial.
+
+        The new plant is built first and replaces the old one before the old run's end
+        (fall, finish) is cleared: another thread reading ``running`` meanwhile sees the
+        stopped old run or the new one, never the old plant as running again (a test read
+        the fallen bicycle's trail as the new run's)."""
         self.pushes.clear()
         self.time_offset = 0.0
-        self.distance = 0.0
+        self.distance = 0.0  # before the build: a planned power counts from it
+        self.plant = self._build(self.model)
         self.finished_time = None
         self.end.reset()
-        self.plant = self._build(self.model)
         self.on_model_change(self.model)
 
     def rebuild_keeping_state(self, model: Model) -> None:
