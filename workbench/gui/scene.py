@@ -150,7 +150,8 @@ class Scene:
             "/world/bicycle/tyre_forces", points=np.zeros((2, 2, 3)), colors=(220, 0, 180),
             thickness=0.02, visible=False)
         self.body_frames: dict[str, Any] = {}
-        """Frames of the bodies that carry a drawing of their own (wheel rings, steer axis)."""
+        """Frames of the bodies that carry a drawing of their own (wheel rings, steer axis),
+        and of the first rear-frame body (with the steer axis's, the page's roll and steer)."""
         self.bodies: list[RigidBody] = []
         self.ellipsoids: Any = None
         """The batched mesh: one ellipsoid instance per body of ``bodies``, in their order."""
@@ -246,11 +247,13 @@ class Scene:
             self.ellipsoids.batched_colors = colours
             self.ellipsoids.batched_positions = self._drawn_position.copy()
             self.ellipsoids.batched_wxyzs = self._principal.copy()
-        steer_axis_drawn = False
+        steer_axis_drawn = rear_frame_drawn = False
         for body in self.bodies:
             wheel = body.group in ("rear_wheel", "front_wheel")
             steer_axis = body.group == "front_frame" and not steer_axis_drawn
-            if not (wheel or steer_axis):
+            rear_frame = body.group == "rear_frame" and not rear_frame_drawn
+            rear_frame_drawn = rear_frame_drawn or rear_frame
+            if not (wheel or steer_axis or rear_frame):
                 continue
             frame = self.api.add_frame(f"/world/bicycle/{body.name}", show_axes=False,
                                        position=tuple(body.com))
@@ -259,7 +262,7 @@ class Scene:
                 self.api.add_line_segments(
                     f"/world/bicycle/{body.name}/ring", points=ring_points(radius),
                     colors=(30, 30, 30), thickness=0.012)
-            else:
+            elif steer_axis:
                 axis = np.array([-math.sin(p.lam), 0.0, math.cos(p.lam)])
                 bottom = np.array([p.w + p.c, 0.0, 0.0]) - 0.1 * axis
                 top = bottom + 1.25 / math.cos(p.lam) * axis
