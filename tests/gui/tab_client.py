@@ -110,6 +110,10 @@ class TabClient:
         """Sizes (bytes) of the messages received after monotonic time ``since``."""
         return [size for when, size in list(self.sizes) if when >= since]
 
+    def send(self, message: dict) -> None:
+        """Send ``message`` (a dict with the message's "type") as the browser would."""
+        self._socket.send(msgspec.msgpack.encode(message))
+
     def close(self) -> None:
         self._stop.set()
         self._socket.close()

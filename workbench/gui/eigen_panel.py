@@ -7,7 +7,8 @@ and the tyre plant's eigenvalues in the tyre scenarios.
 - ``speed_meanings``: the weave and capsize speeds in words, including what "none" means.
 - A speed box with "Relaunch at this speed": viser does not report clicks on a uPlot, so the
   speed is typed rather than clicked; the button posts ``SetValue("launch_speed", v)``, as
-  the launch-speed slider does.
+  the launch-speed slider does. The clickable chart in the scene
+  (``workbench.gui.eigen_board``) relaunches through the same ``relaunch_at``.
 - ``tyre_sweep``: the tyre plant linearised at ``TYRE_SPEEDS`` (``workbench.linearisation
   .tyre_stability``: about 2 s for a road bicycle), run by an ``EigenWorker`` of its own so it
   never holds up the simulation, the page or the knife-edge sweep.
@@ -179,7 +180,11 @@ class EigenPanel:
 
     def relaunch_at_typed_speed(self) -> None:
         """Relaunch at the speed in the box (as the launch-speed slider would)."""
-        self.events.post(SetValue("launch_speed", float(self.relaunch_speed.value)))
+        self.relaunch_at(float(self.relaunch_speed.value))
+
+    def relaunch_at(self, speed: float) -> None:
+        """Relaunch at ``speed`` (m/s): the box's path, also the scene chart's click's."""
+        self.events.post(SetValue("launch_speed", float(speed)))
 
     def set_result(self, result: EigenResult) -> None:
         """A new knife-edge sweep (on viser's event loop): the tyre curves go until the tyre

@@ -24,6 +24,7 @@ from ..linearisation.tyre_stability import TyreStability
 from ..model.files import Model
 from ..reduced.whipple import EigenResult
 from .controls import Controls
+from .eigen_board import EigenBoard
 from .eigen_panel import EigenPanel, tyre_sweep
 from .eigen_worker import EigenWorker
 from .events import EventQueue
@@ -132,6 +133,10 @@ class Session:
             self.modes = ModeAnimation(gui, scene=self.scene, events=self.events, write=write,
                                        model=lambda: self.linear_model or self.simulation.model,
                                        resume_paused=lambda: self.controls.paused)
+            self.eigen_board = EigenBoard(gui, self.target.scene, write=write,
+                                          relaunch=self.eigen_panel.relaunch_at,
+                                          modes=self.modes,
+                                          order=self.eigen_panel.relaunch.order + 0.05)
             self.forces_plot = TimeSeriesPlot(gui, "Lateral tyre force (N)",
                                               ("front", "rear"), unit="N")
             self.camber_plot = TimeSeriesPlot(
@@ -201,6 +206,7 @@ class Session:
     def _eigen_ready(self, model: Model, result: EigenResult) -> None:
         self.eigen_result, self.eigen_model = result, model
         self.views.eigen_ready(model)
+        self.eigen_board.eigen_ready(result)
         self.write(lambda: self._draw_eigenvalues(result))
 
     def _draw_eigenvalues(self, result: EigenResult) -> None:
