@@ -17,8 +17,14 @@ from waiting import free_port, wait_for
 
 from workbench import load_model
 from workbench.gui.app import Workbench, WorkbenchOptions
-from workbench.gui.eigen_board import (IMAGE_PIXELS, LAYOUT, OUTSIDE_AXES, BoardLayout,
-                                       draw_board, nearest_mode)
+from workbench.gui.eigen_board import (
+    IMAGE_PIXELS,
+    LAYOUT,
+    OUTSIDE_AXES,
+    BoardLayout,
+    draw_board,
+    nearest_mode,
+)
 from workbench.gui.eigen_worker import knife_edge_sweep
 
 
@@ -135,7 +141,9 @@ def test_a_click_sent_by_a_tab_relaunches_its_bicycle_and_picks_the_mode(sweep):
         wait_for(lambda: board.node is not None and board.node.visible, timeout=20.0)
         owner = str(session.target.client_id)
         normal = LAYOUT.rotation[:, 2]
-        for speed, real, mode in ((3.0, 2.0, "weave"), (8.0, 0.3, "capsize")):
+        record = session.views.record.rows  # the speed column (4) of the frames drawn
+
+        def click_at(speed: float, real: float, mode: str) -> None:
             target = LAYOUT.world_point(speed, real)
             origin = target - 5.0 * normal + np.array([0.4, 0.0, 0.3])
             tab.send(click_message("/eigen_board", owner, origin, target - origin))
@@ -143,11 +151,13 @@ def test_a_click_sent_by_a_tab_relaunches_its_bicycle_and_picks_the_mode(sweep):
                      timeout=10.0)
             assert board.last_pick == (pytest.approx(speed, abs=1e-9), mode)
             wait_for(lambda: session.simulation.settings.launch_speed == speed, timeout=10.0)
-            record = session.views.record.rows  # the speed column of the frames drawn
             wait_for(lambda: record and abs(record[-1][4] - speed) < 0.05, timeout=10.0)
             wait_for(lambda: session.modes.mode.value == mode, timeout=5.0)
             assert session.modes.speed.value == pytest.approx(speed)
             assert f"{speed:.2f} m/s" in board.picked.content and mode in board.picked.content
+
+        click_at(3.0, 2.0, "weave")
+        click_at(8.0, 0.3, "capsize")
         title = np.array(LAYOUT.centre) - LAYOUT.rotation[:, 1] * (LAYOUT.height * 0.47)
         tab.send(click_message("/eigen_board", owner, title - 5.0 * normal, normal))
         wait_for(lambda: board.picked.content == OUTSIDE_AXES, timeout=10.0)

@@ -30,8 +30,8 @@ below the capsize's (-0.22), so the weave is the mode nearest it."""
 VIEWPORT = (1500, 640)
 """Wide enough for the 3D view between the two docked panels (440 + 400 px)."""
 CAMERA_DISTANCE = 2.1
-"""Metres in front of the board's centre: the board (3.2 m) fills the canvas's width (3.5 m
-at viser's 75 deg vertical field of view), 0.018 m/s of the chart a screen pixel."""
+"""Metres in front of the board's centre: the board (2.88 m) fills most of the canvas's
+width (3.5 m at viser's 75 deg vertical field of view), 0.022 m/s of the chart a screen pixel."""
 
 
 def pixel_of(camera, point: np.ndarray, size: tuple[float, float]) -> np.ndarray:
@@ -48,7 +48,7 @@ def pixel_of(camera, point: np.ndarray, size: tuple[float, float]) -> np.ndarray
 
 def test_a_click_on_the_board_in_the_page_relaunches_at_that_speed(browser, presenter, pages):
     """Clicked at the projected pixel of (5.2 m/s, -1.6 1/s), the launch speed becomes
-    5.2 m/s within two screen pixels of the chart (about 0.03 m/s: the click lands on a
+    5.2 m/s within two screen pixels of the chart (about 0.045 m/s: the click lands on a
     whole CSS pixel and the page casts its ray from it; the speed is then rounded to 0.01),
     the weave is picked, and the page says both."""
     page = open_page(browser, presenter, viewport=VIEWPORT)

@@ -66,12 +66,12 @@ class BoardLayout:
     (left, bottom, width, height) fractions of the figure; ``speed_range`` (m/s) and
     ``real_range`` (1/s) are its data limits."""
 
-    centre: tuple[float, float, float] = (-1.4, 2.2, 1.3)
+    centre: tuple[float, float, float] = (0.5, 1.8, 2.4)
     rotation: NDArray[np.float64] = field(
         default_factory=lambda: _rotation_about_x(-math.pi / 2))
-    width: float = 3.2
-    height: float = 2.0
-    axes_box: tuple[float, float, float, float] = (0.085, 0.115, 0.88, 0.8)
+    width: float = 2.88
+    height: float = 1.8
+    axes_box: tuple[float, float, float, float] = (0.105, 0.13, 0.855, 0.78)
     speed_range: tuple[float, float] = (float(EIGEN_SPEEDS[0]), float(EIGEN_SPEEDS[-1]))
     real_range: tuple[float, float] = Y_RANGE
 
@@ -159,25 +159,25 @@ def draw_board(result: EigenResult, layout: BoardLayout = LAYOUT) -> NDArray[np.
                    label="self-stable")
     for k, (label, colour) in enumerate(zip(("weave", "weave (2nd root)", "capsize",
                                              "castering"), SERIES_COLOURS)):
-        ax.plot(speeds, real[:, k], color=colour, lw=2, label=label)
-    ax.axhline(0.0, color=ZERO_LINE_COLOUR, lw=1)
+        ax.plot(speeds, real[:, k], color=colour, lw=3.5, label=label)
+    ax.axhline(0.0, color=ZERO_LINE_COLOUR, lw=2)
     for value, name, colour, side in ((result.weave_speed, "weave", "#000000", "right"),
                                       (result.capsize_speed, "capsize", "#8c564b", "left")):
         if value is not None and math.isfinite(value):
-            ax.plot([value], [0.0], "o", color=colour, ms=9)
+            ax.plot([value], [0.0], "o", color=colour, ms=12)
             ax.annotate(f"{name} speed {value:.2f} m/s", (value, 0.0),
                         xytext=(-6 if side == "right" else 6, 10), ha=side,
-                        textcoords="offset points", fontsize=10, color=colour,
+                        textcoords="offset points", fontsize=13, color=colour,
                         bbox={"fc": "white", "ec": "none", "alpha": 0.8, "pad": 1})
     ax.set_xlim(*layout.speed_range)
     ax.set_ylim(*layout.real_range)
-    ax.set_xlabel("speed (m/s)", fontsize=11, labelpad=2)
-    ax.set_ylabel("real part (1/s)", fontsize=11, labelpad=0)
-    ax.tick_params(labelsize=10)
+    ax.set_xlabel("speed (m/s)", fontsize=14, labelpad=1)
+    ax.set_ylabel("real part (1/s)", fontsize=14, labelpad=0)
+    ax.tick_params(labelsize=13)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower left", fontsize=9, ncol=5, framealpha=0.9)
-    ax.set_title("Click a speed: the bicycle relaunches there; the nearest mode is picked",
-                 fontsize=12)
+    ax.legend(loc="lower left", fontsize=11, ncol=5, framealpha=0.9, handlelength=1.2,
+              columnspacing=1.0)
+    ax.set_title("Click a speed to relaunch there (and pick the nearest mode)", fontsize=15)
     canvas.draw()
     return np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
 
