@@ -2,7 +2,7 @@
 bicycle there"; ``workbench.gui.eigen_board``): the click ray -> chart coordinates mapping,
 the drawing's axes where that mapping puts them, the nearest mode, and a click sent over the
 websocket as the browser sends it (a ``SceneNodeClickMessage``) relaunching one tab's
-bicycle and picking its mode. The browser test is ``test_gui_eigen_board_browser.py``."""
+bicycle and picking its mode, the board redrawn with the sweep, and a pick during a clip. The browser test is ``test_gui_eigen_board_browser.py``."""
 
 from __future__ import annotations
 
@@ -26,6 +26,7 @@ from workbench.gui.eigen_board import (
     nearest_mode,
 )
 from workbench.gui.eigen_worker import knife_edge_sweep
+from workbench.gui.events import SetValue
 
 
 @pytest.fixture(scope="module")
@@ -167,3 +168,37 @@ def test_a_click_sent_by_a_tab_relaunches_its_bicycle_and_picks_the_mode(sweep):
     finally:
         tab.close()
         bench.stop()
+
+
+def test_the_board_follows_the_sweep_and_a_pick_during_a_clip_plays_the_new_mode(presenter):
+    """Presenter mode (the shared scene): a trail change redraws the shown board with the new
+    sweep (its weave speed moves); a hidden board is not redrawn until it is shown again; a
+    pick while the castering clip plays animates the picked weave at the picked speed."""
+    session = presenter.shared
+    board = session.eigen_board
+    wait_for(lambda: board.result is not None, timeout=20.0)
+    board.checkbox.value = True
+    wait_for(lambda: board.node is not None and board.drawn is board.result, timeout=20.0)
+    first, image = board.drawn, board.node.image
+    presenter.events.post(SetValue("trail", 0.05))
+    wait_for(lambda: board.drawn is not first and board.drawn is session.eigen_result,
+             timeout=20.0)
+    assert board.drawn.weave_speed != pytest.approx(first.weave_speed, abs=0.05)
+    wait_for(lambda: not np.array_equal(board.node.image, image), timeout=10.0)
+    board.checkbox.value = False
+    shown = board.drawn
+    presenter.events.post(SetValue("trail", 0.08))
+    wait_for(lambda: session.eigen_result is not shown and board.result is session.eigen_result,
+             timeout=20.0)
+    assert board.drawn is shown
+    board.checkbox.value = True
+    wait_for(lambda: board.drawn is session.eigen_result and board.node.visible, timeout=20.0)
+
+    modes = session.modes
+    modes.animate("castering", 2.0)
+    wait_for(lambda: modes.animating, timeout=10.0)
+    board.pick(3.0, 2.0)
+    wait_for(lambda: modes.shape is not None and modes.shape.mode == "weave", timeout=10.0)
+    assert modes.shape.speed == pytest.approx(3.0) and modes.animating
+    wait_for(lambda: "now animated" in board.picked.content, timeout=5.0)
+    modes.stop()

@@ -224,6 +224,7 @@ class EigenBoard:
 
     @property
     def shown(self) -> bool:
+        """True while the checkbox asks for the board."""
         return bool(self.checkbox.value)
 
     def eigen_ready(self, result: EigenResult | None) -> None:
