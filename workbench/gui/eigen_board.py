@@ -248,6 +248,8 @@ class EigenBoard:
             return
         image = DRAWER.submit(draw_board, result, self.layout).result()
         with self._lock:
+            if self.result is not result:  # a newer sweep came meanwhile: it is drawn next
+                return
             self.drawn = result
         self.write(lambda: self._draw(image))
 
