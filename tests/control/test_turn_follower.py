@@ -124,7 +124,7 @@ def test_rotation_matrix_is_the_exponential_map():
 
 
 def test_bracket_cache_gives_the_schedules_weights_and_designs(model, tyres):
-    """The per-bracket lookup of ``TurnFollower.apply`` (``_scheduled_blend``) gives
+    """The per-bracket lookup of ``TurnFollower.apply`` (``blend_at``) gives
     ``scheduled``'s weights to the bit and ``_blend``'s stacked designs, between nodes, on a
     node (a corner of zero weight left out) and a second time from the kept bracket."""
     follower = TurnFollower(model, tyres, Track(bends_course()), None,
@@ -133,7 +133,7 @@ def test_bracket_cache_gives_the_schedules_weights_and_designs(model, tyres):
                              (9.0, 0.0317), (8.0, 0.0), (8.7, 0.0123)):
         parts = follower.scheduled(speed, curvature)
         stack, constants = follower._blend(parts)
-        weights, cached_stack, cached_constants, rolls = follower._scheduled_blend(
+        weights, cached_stack, cached_constants, rolls, _ = follower.blend_at(
             speed, curvature)
         assert weights == [weight for weight, _ in parts]
         assert cached_stack is stack and cached_constants == constants

@@ -168,7 +168,8 @@ class AerodynamicLoad:
         self.force = np.zeros(3)
         self.power = 0.0
         self.apparent_speed = 0.0
-        self._previous: tuple[float, float, float] | None = None
+        self.previous_point: tuple[float, float, float] | None = None
+        """The centre of pressure at the last ``apply`` (for ``distance``)."""
         self._steady: tuple[Wind, list[float]] | None = None
 
     def _wind_now(self, time: float) -> list[float]:
@@ -182,22 +183,28 @@ class AerodynamicLoad:
             self._steady = (wind, wind.vector(time, self.distance).tolist())
         return self._steady[1]
 
-    def _rear_frame_body(self, plant) -> str:
-        for rigid_body in model_bodies(plant.model):
-            if rigid_body.group == "rear_frame":
-                return rigid_body.name
-        raise ModelError("the model has no rear-frame body to carry the drag", field="body")
+    def carrier(self, plant) -> str:
+        """The body the drag acts on: ``body``, by default (set at the first call) the
+        model's first rear-frame body."""
+        if self.body is None:
+            for rigid_body in model_bodies(plant.model):
+                if rigid_body.group == "rear_frame":
+                    self.body = rigid_body.name
+                    return self.body
+            raise ModelError("the model has no rear-frame body to carry the drag",
+                             field="body")
+        return self.body
 
     def apply(self, plant) -> None:
         """Apply the drag for the coming step."""
-        if self.body is None:
-            self.body = self._rear_frame_body(plant)
+        body = self.carrier(plant)
         x, y, z = plant.centre_of_mass_values()
         point = (x, y, z + self.cop_height)
-        if self._previous is not None:
-            self.distance += math.hypot(x - self._previous[0], y - self._previous[1])
-        self._previous = point
-        velocity = list(plant.point_velocity(self.body, point))
+        if self.previous_point is not None:
+            self.distance += math.hypot(x - self.previous_point[0],
+                                        y - self.previous_point[1])
+        self.previous_point = point
+        velocity = list(plant.point_velocity(body, point))
         wind = self._wind_now(plant.time)
         # drag_force and drag_power in Python floats (numpy costs microseconds a call on
         # 3-vectors): F = -1/2 rho CdA |V_a| V_a, P = F . v.
@@ -208,7 +215,7 @@ class AerodynamicLoad:
         self.force = np.array(force)
         self.apparent_speed = apparent_speed
         self.power = _dot(force, velocity)
-        plant.apply_body_force(self.body, force, point)
+        plant.apply_body_force(body, force, point)
 
 
 def _dot(a: list[float], b: list[float]) -> float:

@@ -250,11 +250,15 @@ class GearShifting:
 
     def apply(self, plant: Any) -> None:
         """Feed the crank rate to the shifter; set the plant's gear ratio on a shift."""
+        self.shift_for(plant, float(plant.rear_wheel_rate))
+
+    def shift_for(self, plant: Any, wheel_rate: float) -> None:
+        """``apply`` at the rear wheel rate ``wheel_rate`` (rad/s, the plant's)."""
         if not self._started:
-            self.shifter.select_for_wheel_rate(float(plant.rear_wheel_rate))
+            self.shifter.select_for_wheel_rate(wheel_rate)
             plant.set_gear_ratio(self.shifter.ratio)
             self._started = True
-        self.cadence_rpm = float(plant.rear_wheel_rate) / self.shifter.ratio / RPM
+        self.cadence_rpm = wheel_rate / self.shifter.ratio / RPM
         if self.shifter.update(self.time, self.cadence_rpm):
             plant.set_gear_ratio(self.shifter.ratio)
         self.time += float(plant.dt)

@@ -280,6 +280,8 @@ class PowerInput:
     speed has a floor of ``min_rate`` rad/s so the torque stays finite from rest.
     ``work`` accumulates the work done (J), sum of tau omega dt over the steps applied.
     ``coasting`` (set by ``workbench.control.braking.CornerBraking`` while it brakes) stops the drive.
+    ``previous_position`` is the rear contact point (x, y) at the last ``apply`` (for
+    ``distance``).
     """
 
     power: float | Callable[[float, float], float]
@@ -288,7 +290,7 @@ class PowerInput:
     distance: float = 0.0
     last_power: float = 0.0
     coasting: bool = False
-    _previous_position: tuple[float, float] | None = field(default=None, repr=False)
+    previous_position: tuple[float, float] | None = field(default=None, repr=False)
 
     def power_at(self, time: float, distance: float) -> float:
         """Commanded power in W at this time and distance."""
@@ -301,10 +303,10 @@ class PowerInput:
     def apply(self, plant: Any) -> None:
         """Apply crank (or rear-hub) torque P / omega for the coming step."""
         x, y = np.asarray(plant.position, dtype=float).tolist()[:2]
-        if self._previous_position is not None:
-            self.distance += math.hypot(x - self._previous_position[0],
-                                        y - self._previous_position[1])
-        self._previous_position = (x, y)
+        if self.previous_position is not None:
+            self.distance += math.hypot(x - self.previous_position[0],
+                                        y - self.previous_position[1])
+        self.previous_position = (x, y)
         power = 0.0 if self.coasting else self.power_at(plant.time, self.distance)
         has_crank = "crank" in getattr(plant, "joints", ("crank",))
         rate = plant.crank_rate if has_crank else plant.rear_wheel_rate

@@ -73,7 +73,8 @@ class Track:
         self.segment = np.stack([np.diff(self.x), np.diff(self.y)], axis=1)
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.length = float(self.distance[-1])
-        self._last = 0
+        self.last_segment = 0
+        """The segment of the last answer, where ``project``'s search starts."""
         # The local search's arrays (see ``project``) and the interpolation's as floats.
         self._segment_x = np.ascontiguousarray(self.segment[:, 0])
         self._segment_y = np.ascontiguousarray(self.segment[:, 1])
@@ -98,9 +99,9 @@ class Track:
         if self._folds:
             return None
         n = len(self._length2)
-        lo, hi = max(self._last - 20, 0), min(self._last + 40, n)
-        first = max(self._last - LOCAL_REACH - LOCAL_SPAN, lo)
-        last = min(self._last + LOCAL_REACH + LOCAL_SPAN, hi - 1)
+        lo, hi = max(self.last_segment - 20, 0), min(self.last_segment + 40, n)
+        first = max(self.last_segment - LOCAL_REACH - LOCAL_SPAN, lo)
+        last = min(self.last_segment + LOCAL_REACH + LOCAL_SPAN, hi - 1)
         best, k, t, rel_x, rel_y = nearest_segment(
             x, y, self.x, self.y, self._segment_x, self._segment_y, self.segment_length2,
             first, last)
@@ -120,7 +121,7 @@ class Track:
         local = self._local(x, y)
         if local is not None:
             i, fraction, rel_x, rel_y = local
-            self._last = i
+            self.last_segment = i
             seg_x, seg_y = self._segments[i]
             lateral = (seg_x * rel_y - seg_y * rel_x) / math.sqrt(self._length2[i])
             distances = self._distances
@@ -129,7 +130,7 @@ class Track:
                               heading=interp_floats(distances, self._headings, distance),
                               curvature=interp_floats(distances, self._curvatures, distance))
         n = self.segment.shape[0]
-        lo, hi = max(self._last - 20, 0), min(self._last + 40, n)
+        lo, hi = max(self.last_segment - 20, 0), min(self.last_segment + 40, n)
         for start, stop in ((lo, hi), (0, n)):
             seg = self.segment[start:stop]
             rel_x = x - self.x[start:stop]
@@ -143,7 +144,7 @@ class Track:
             if inside:
                 break
         i = k + start
-        self._last = i
+        self.last_segment = i
         fraction = float(t[k])
         seg_x, seg_y = self.segment[i]
         lateral = (seg_x * rel_y[k] - seg_y * rel_x[k]) / math.sqrt(self.segment_length2[i])

@@ -288,12 +288,17 @@ class TurnFollower:
             entry = self._blends[key] = (stack, constants, designs)
         return entry[0], entry[1]
 
-    def _scheduled_blend(self, speed: float, curvature: float
-                         ) -> tuple[list[float], NDArray[np.float64], list[float], list[float]]:
+    def blend_at(self, speed: float, curvature: float) -> tuple[
+            list[float], NDArray[np.float64], list[float], list[float],
+            tuple[tuple[Any, ...], list[tuple[int, int]]] | None]:
         """``scheduled`` and ``_blend`` of (``speed``, ``curvature``) as (weights, stack,
-        constants, the designs' trim rolls), with the designs of each bracket looked up once
-        (kept per bracket and per which of its corners carry weight: only the weights change
-        from step to step); the weights are ``scheduled``'s, operation for operation."""
+        constants, the designs' trim rolls, the bracket), with the designs of each bracket
+        looked up once (kept per bracket and per which of its corners carry weight: only
+        the weights change from step to step); the weights are ``scheduled``'s, operation
+        for operation. The bracket is (its key: the node indices i0, i1, j0, j1 and whether
+        each weight is 0 or 1; its weighted corners (a, b), the stack's rows), or None where
+        the blend is not kept (beyond the designable turns, or a weight product that
+        underflows: ``scheduled``'s own selection)."""
         i0, i1, wi = self._bracket(self._speed_nodes, speed)
         j0, j1, wj = self._bracket(self._acceleration_nodes,
                                    speed**2 * curvature / self.gravity)
@@ -309,7 +314,7 @@ class TurnFollower:
             if [id(self._corner_design(key, a, b)) for a, b in corners] != [
                     id(design) for design in designs]:
                 # Beyond the designable turns (``scheduled``'s fallback): not kept.
-                return [weight for weight, _ in parts], stack, constants, entry[3]
+                return [weight for weight, _ in parts], stack, constants, entry[3], None
             self._brackets[key] = entry
         corners, stack, constants, rolls = entry
         weights_i, weights_j = (1.0 - wi, wi), (1.0 - wj, wj)
@@ -319,9 +324,9 @@ class TurnFollower:
             parts = self.scheduled(speed, curvature)
             stack, constants = self._blend(parts)
             return ([weight for weight, _ in parts], stack, constants,
-                    [design.turn.roll for _, design in parts])
+                    [design.turn.roll for _, design in parts], None)
         total = sum(raw)
-        return [weight / total for weight in raw], stack, constants, rolls
+        return [weight / total for weight in raw], stack, constants, rolls, (key, corners)
 
     def _corner_design(self, key: tuple[Any, ...], a: int, b: int) -> TurnDesign | None:
         """The design at corner (a, b) of bracket ``key`` if it carries weight (the
@@ -365,7 +370,7 @@ class TurnFollower:
                                        index_array(plant.dof, lin.rate_joints),
                                        np.empty(lin.size))
         speed = plant.speed
-        weights, stack, constants, rolls = self._scheduled_blend(speed, point.curvature)
+        weights, stack, constants, rolls, _ = self.blend_at(speed, point.curvature)
         track = self.track
         torque, roll_reference = follower_torque(
             plant.positions(), plant.velocities(), indices[1], indices[2], np.array(lags),

@@ -176,7 +176,7 @@ class TyreContactLoad:
         arrays = self._arrays
         if arrays is None or arrays[0] is not self.parameters["rear"] or (
                 arrays[1] is not self.parameters["front"]):
-            arrays = self._arrays = self._kernel_arrays(plant)
+            arrays = self._arrays = self.kernel_arrays(plant)
         _, _, parameters, radii, slip_masses, static_loads, lags, spin, forces, wrenches, \
             outputs = arrays
         rear, front = self.states["rear"], self.states["front"]
@@ -204,6 +204,22 @@ class TyreContactLoad:
         self.power_parts = {"rolling": rolling_power, "slip": slip_power,
                             "vertical": vertical_power}
 
+    def record_step(self, lags: list[list[float]], forces: list[list[float]],
+                    outputs: list[list[float]], power: float,
+                    parts: dict[str, float]) -> None:
+        """Take a step's results computed elsewhere (the road rig's compiled step,
+        ``control.rig_step``, with ``tyre_pair``'s arrays): the lag states (rear, front:
+        slip force, slip aligning moment), the force and output rows, the total power and
+        its ``power_parts``."""
+        (rear, front) = self.states["rear"], self.states["front"]
+        (rear.slip_force, rear.slip_aligning_moment), (
+            front.slip_force, front.slip_aligning_moment) = lags
+        self._force_values = forces
+        for wheel, out in zip(WHEELS, outputs):
+            self.lateral_slip_velocity[wheel] = out[LATERAL_SLIP]
+        self.power = power
+        self.power_parts = parts
+
     @property
     def forces(self) -> dict[str, TyreForces]:
         """{wheel: ``TyreForces``} of the last ``apply`` (empty before the first), built
@@ -214,7 +230,7 @@ class TyreContactLoad:
             self._force_values = None
         return self._forces
 
-    def _kernel_arrays(self, plant: Any) -> tuple[Any, ...]:
+    def kernel_arrays(self, plant: Any) -> tuple[Any, ...]:
         """The parameters and buffers of ``tyre_kernel.tyre_pair`` (rear row, front row),
         kept while ``parameters`` holds the same two objects: (rear and front parameters,
         parameter rows, radii, spin masses, static loads (NaN for none), lag states, spin

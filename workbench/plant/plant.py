@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Any, Mapping, Protocol
+from typing import Any, Callable, Mapping, Protocol
 
 import dartpy as dart
 import numpy as np
@@ -77,6 +77,11 @@ LOAD_PHASES = ("forces", "contact", "meters")
 """The order loads run in before each step: applied forces (drive, brakes, controllers,
 pushes, drag), then the contact loads that read them (the tyres: their slip reads the step's
 ``wheel_spin_torque``), then meters that read what the others set."""
+
+
+Drive = Callable[[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], float,
+                  "bool | None"], bool]
+"""The forces of a step of ``BicyclePlant.step_driven``."""
 
 
 class Load(Protocol):
@@ -410,6 +415,52 @@ class BicyclePlant(PlantForces, PlantReadouts):
                     self._check_status()
                 if self.status != "running":
                     break
+
+    def step_driven(self, n: int, drive: Drive) -> None:
+        """``step(n)`` with the generalised forces of every step from ``drive`` instead of
+        the loads (a run loop's fused step of loads it knows: ``control.rig_step``), for a
+        tyre plant with neither constraints nor springs: before each step
+        ``drive(q, q', tau, joint_power, check)`` adds them to the pending ``tau`` and
+        returns True, or returns False (with ``check``) when the state needs the status
+        check (the plant's own ``_check_status`` then rules); after the last step
+        ``drive(..., None)`` only tells whether the state needs it."""
+        if self.status != "running":
+            return
+        crank_body = self.built.has_crank
+        skel, dt, tau = self.skeleton, self.dt, self._tau
+        hub = self.dof["rear_hub"]
+        self._wrenches.flush()
+        check = False
+        crank_rate = 0.0
+        with silenced_stderr(), np.errstate(all="ignore"):
+            for _ in range(int(n)):
+                q, qd = skel.getPositions(), skel.getVelocities()
+                if check and not crank_body:
+                    rate = float(qd[hub]) / self.gear_ratio
+                    self._crank_angle += 0.5 * dt * (crank_rate + rate)
+                if not drive(q, qd, tau, self._joint_power, check):
+                    self._check_status()
+                    if self.status != "running":
+                        return
+                    drive(q, qd, tau, self._joint_power, False)
+                crank_rate = 0.0 if crank_body else float(qd[hub]) / self.gear_ratio
+                skel.setForces(tau)
+                skel.computeForwardDynamics()
+                skel.integrateVelocities(dt)
+                skel.integratePositions(dt)
+                tau.fill(0.0)
+                self._joint_power = 0.0
+                self.time += dt
+                self._version += 1
+                check = True
+            if not check:
+                return
+            q, qd = skel.getPositions(), skel.getVelocities()
+            if not crank_body:
+                rate = float(qd[hub]) / self.gear_ratio
+                self._crank_angle += 0.5 * dt * (crank_rate + rate)
+            if not drive(q, qd, tau, 0.0, None):
+                self._check_status()
 
     def contact_forces(self) -> dict[str, NDArray[np.float64]]:
         """Ground force on each wheel (N, world axes) from the rolling constraints (zero in tyre

@@ -32,6 +32,7 @@ from ..core.run_status import (
     steepest_pitch,
     time_limit_reason,
 )
+from ..control.rig_step import FusedRigStep
 from ..loads.energy_meter import EnergyAccount, EnergyMeter
 from ..model.files import Model
 from ..plant.road_surface import FlatRoad, RoadSurface
@@ -49,10 +50,14 @@ class Simulation:
     """A scenario's plant and loads, stepped on demand (see the module docstring).
 
     ``plant_factory`` replaces ``workbench.plant.build_plant`` (same signature), e.g. by a
-    stand-in plant in the GUI's tests."""
+    stand-in plant in the GUI's tests. A road rig whose loads the compiled step knows
+    (``workbench.control.rig_step``: tyres, drag, power, gears, turn follower and meter on a
+    flat road) is stepped by it, one compiled call a step (``fused``), unless
+    ``fused_step`` is False; any other rig, and this one once its loads change, load by
+    load (``plant.step``)."""
 
     def __init__(self, scenario: Scenario, *, plant_factory: PlantFactory | None = None,
-                 progress: bool = False) -> None:
+                 progress: bool = False, fused_step: bool = True) -> None:
         self.scenario = scenario
         self.rig: Rig = build(scenario, plant_factory=plant_factory)
         self.plant = self.rig.plant
@@ -73,6 +78,12 @@ class Simulation:
             self.energy = self.meter.energy
             self.plant.add_load(self.meter)
             self._energy0 = (self.plant.kinetic_energy(), self.plant.potential_energy())
+        self.fused: FusedRigStep | None = None
+        """The compiled step of the rig's loads, where it covers them."""
+        if fused_step and self.meter is not None:
+            self.fused = FusedRigStep.for_loads(
+                self.plant, tyres=rig.tyres, aero=rig.aero, power=rig.power, gears=rig.gears,
+                follower=rig.follower, meter=self.meter)
         finish = scenario.finish_m
         self.bar = tqdm(total=round(finish if finish is not None else scenario.time_limit),
                         unit="m" if finish is not None else "s", leave=False,
@@ -106,7 +117,11 @@ class Simulation:
             return
         n = max(1, min(int(n), self.total_steps - self.steps_done))
         plant = self.plant
-        plant.step(n)
+        fused = self.fused
+        if fused is not None and fused.applies():
+            fused.step(n)
+        else:
+            plant.step(n)
         self.steps_done += n
         position = np.asarray(plant.position, dtype=float)[:2]
         last = getattr(self.rig.follower, "last", None)

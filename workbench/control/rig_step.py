@@ -1,0 +1,301 @@
+"""The road rig's step as one compiled call: ``FusedRigStep`` steps a tyre plant whose loads
+are all of the kinds ``rig_kernel`` knows (the tyre load, drag with a steady wind, a steady
+power input, the gears, the turn follower and the energy meter, on a flat road) through
+``BicyclePlant.step_driven``, one ``rig_kernel.rig_step`` call a step, instead of each
+load's ``apply``.
+
+The loads stay the source of truth: their parameters and states are read into the kernel's
+buffers (``RigData``) at the start of every ``step(n)`` and their readouts (forces, powers,
+lag states, distances, the follower's track point and torque, the energy account) written
+back at its end. ``FusedRigStep.for_loads`` returns None for any other rig (a user's
+load, another controller, a course with hills, a wind or power that varies), which the run
+loop then steps load by load; ``applies`` tells whether the plant still carries exactly
+those loads with steady wind and power.
+
+The physics is the per-load path's, operation for operation (``rig_kernel``); the gears
+run in Python before each kernel call (``GearShifting.shift_for``), the follower's
+schedule brackets come from ``TurnFollower.blend_at`` when the ride enters a new one.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..components.drag import AerodynamicLoad
+from ..components.drivetrain import GearShifting
+from ..core.errors import ModelError
+from ..loads.tyres import TyreContactLoad
+from ..plant.contact_kernel import WIDTH
+from ..plant.plant import SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT
+from ..plant.road_surface import FlatRoad
+from . import rig_kernel as k
+from .controllers import PowerInput
+from .track import TrackPoint
+from .turn_blend import index_array
+from .turn_follower import TurnFollower
+
+WHEELS = ("rear", "front")
+
+
+class RigData:
+    """The kernel's buffers: float and int constants and the work buffer, each slot a
+    view (``floats``, ``ints``, ``work`` by slot), and their ``layout`` (per slot: offset,
+    shape padded to three)."""
+
+    def __init__(self, floats: dict[int, NDArray[np.float64]],
+                 ints: dict[int, NDArray[np.int64]], work: dict[int, tuple[int, ...]]) -> None:
+        self.layout = np.zeros(4 * (k.W_SCALARS + 1), dtype=np.int64)
+        self.fdata = self._pack(floats, np.float64)
+        self.idata = self._pack(ints, np.int64)
+        self.work = self._pack({slot: np.zeros(shape) for slot, shape in work.items()},
+                               np.float64)
+        self.views = {slot: self._view(slot) for slot in k.WORK_SLOTS}
+
+    def _pack(self, arrays: dict[int, NDArray[Any]], dtype: Any) -> NDArray[Any]:
+        offset = 0
+        for slot, array in arrays.items():
+            shape = tuple(array.shape) + (1,) * (3 - array.ndim)
+            self.layout[4 * slot:4 * slot + 4] = (offset, *shape)
+            offset += array.size
+        buffer = np.zeros(offset, dtype=dtype)
+        for slot, array in arrays.items():
+            start = self.layout[4 * slot]
+            buffer[start:start + array.size] = np.ravel(array)
+        return buffer
+
+    def _view(self, slot: int) -> NDArray[np.float64]:
+        start, a, b, c = self.layout[4 * slot:4 * slot + 4].tolist()
+        return self.work[start:start + a * b * c].reshape((a, b, c)).squeeze(
+            axis=tuple(i for i, size in zip((1, 2), (b, c)) if size == 1))
+
+
+class FusedRigStep:
+    """The fused step of a road rig's loads (module docstring); build with ``for_loads``."""
+
+    def __init__(self, plant: Any, tyres: TyreContactLoad, aero: AerodynamicLoad,
+                 power: PowerInput, gears: GearShifting | None, follower: TurnFollower,
+                 meter: Any) -> None:
+        self.plant = plant
+        self.tyres, self.aero, self.power, self.gears = tyres, aero, power, gears
+        self.follower, self.meter = follower, meter
+        self.loads = [load for load in (aero, gears, power, follower, tyres, meter)
+                      if load is not None]
+        """The plant's loads, in their order, that this step stands for."""
+        self._hub = plant.dof["rear_hub"]
+        self._tyre_parameters: tuple[Any, Any] | None = None
+        self.data = self._build()
+        self.stack = np.zeros((1, 1))
+        self.blend = np.zeros((3, 4))
+        self.bracket = np.zeros(k.BRACKET, dtype=np.int64)
+        self.steps_taken = 0
+        """Steps the kernel gave forces for in the last ``step``."""
+        self._fed: Any = None  # the positions the gears were last fed at
+
+    @classmethod
+    def for_loads(cls, plant: Any, *, tyres: Any, aero: Any, power: Any, gears: Any,
+                  follower: Any, meter: Any) -> "FusedRigStep | None":
+        """The fused step of these loads on ``plant``, or None where ``rig_kernel`` does not
+        cover them (module docstring): a flat road, a tyre plant stepped by the fast
+        stepper with no constraints or springs and compiled poses, exactly these kinds,
+        the drag on a body whose node moves neither wheel's spin."""
+        integrator = getattr(plant, "integrator", None)
+        if not (type(tyres) is TyreContactLoad and type(aero) is AerodynamicLoad
+                and type(power) is PowerInput and type(follower) is TurnFollower
+                and (gears is None or type(gears) is GearShifting) and meter is not None
+                and getattr(plant, "contact", None) == "tyre"
+                and isinstance(plant.road, FlatRoad) and plant.chain.exact
+                and getattr(integrator, "name", None) == "fast" and integrator.m == 0
+                and not plant.springs and follower.tyre_load is tyres):
+            return None
+        node = plant.built.body_node.get(aero.carrier(plant))
+        spins = {plant.dof["rear_hub"], plant.dof["front_hub"]}
+        if plant.built.has_crank:
+            spins.add(plant.dof["crank"])
+        if node is None or spins & set(_node_dofs(plant, node)):
+            return None
+        fused = cls(plant, tyres, aero, power, gears, follower, meter)
+        return fused if fused.applies() else None
+
+    def applies(self) -> bool:
+        """Whether the plant carries exactly ``loads`` (in their order) with a steady wind
+        and power, so that ``step`` stands for them."""
+        loads = self.plant.loads
+        wind = self.aero.wind
+        return (len(loads) == len(self.loads)
+                and all(a is b for a, b in zip(loads, self.loads))
+                and not callable(self.power.power)
+                and (wind.kind == "constant" or len(wind.points) == 1))
+
+    # -- the buffers ---------------------------------------------------------------------
+    def _build(self) -> RigData:
+        plant, follower, tyres = self.plant, self.follower, self.tyres
+        chain, track, lin = plant.chain, follower.track, follower.linearisation
+        _, _, parameters, radii, slip_masses, static_loads, *_ = tyres.kernel_arrays(plant)
+        self._tyre_parameters = (tyres.parameters["rear"], tyres.parameters["front"])
+        nodes = {name: record.node.getIndexInSkeleton()
+                 for name, record in plant.built.nodes.items()}
+        wheels = np.array([nodes[f"{w}_wheel"] for w in WHEELS], dtype=np.int64)
+        crank = plant.dof["crank"] if plant.built.has_crank else -1
+        floats = {
+            k.F_AXES: chain.axes, k.F_OFFSETS: chain.offsets,
+            k.F_CHILD_INVERSES: chain.child_inverses, k.F_CHILDREN: chain.children,
+            k.F_MASSES: chain.masses, k.F_CENTRES: chain.centres, k.F_RADII: radii,
+            k.F_TYRE_PARAMETERS: parameters, k.F_SLIP_MASSES: slip_masses,
+            k.F_STATIC_LOADS: static_loads, k.F_PREVIEW: follower.preview_times,
+            k.F_TRACK_X: track.x, k.F_TRACK_Y: track.y, k.F_SEGMENT_X: track.segment[:, 0],
+            k.F_SEGMENT_Y: track.segment[:, 1], k.F_LENGTH2: track.segment_length2,
+            k.F_TRACK_DISTANCE: track.distance, k.F_TRACK_HEADING: track.heading,
+            k.F_TRACK_CURVATURE: track.curvature, k.F_SPEED_NODES: follower.speeds,
+            k.F_ACCELERATION_NODES: follower.accelerations,
+            k.F_CONSTANTS: np.array([
+                plant.dt, plant.road.elevation, self.aero.rho, self.aero.cda,
+                self.aero.cop_height, self.power.min_rate, follower.integral_limit,
+                follower.gravity, SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT, 2.0])}
+        ints = {
+            k.I_PARENTS: chain.parents, k.I_KINDS: chain.kinds,
+            k.I_FIRST_DOFS: chain.first_dofs, k.I_OWNERS: chain.owners,
+            k.I_NODE_DOFS: chain.dofs, k.I_COUNTS: chain.counts, k.I_WHEELS: wheels,
+            k.I_POSITION_INDEX: index_array(plant.dof, lin.position_joints),
+            k.I_RATE_INDEX: index_array(plant.dof, lin.rate_joints),
+            k.I_LAGGED: np.array([WHEELS.index(w) for w in lin.lin.lagged] or [0],
+                                 dtype=np.int64)[:len(lin.lin.lagged)],
+            k.I_INDICES: np.array([plant.dof["steer"], plant.dof["rear_hub"],
+                                   plant.dof["front_hub"], crank,
+                                   nodes[plant.built.body_node[self.aero.carrier(plant)]],
+                                   nodes["rear_frame"]], dtype=np.int64)}
+        count, width = chain.parents.size, chain.dofs.shape[1]
+        work = {k.W_POSES: (count, 4, 4), k.W_JACOBIANS: (count, 6, width),
+                k.W_TWISTS: (count, 6), k.W_CENTRE: (3,), k.W_CONTACTS: (2, WIDTH),
+                k.W_LAGS: (2, 2), k.W_SPIN: (2,), k.W_FORCES: (2, 14), k.W_WRENCHES: (2, 6),
+                k.W_OUTPUTS: (2, 6), k.W_REDUCED: (lin.size,),
+                k.W_FOLLOWER_LAGS: (2 * len(lin.lin.lagged),),
+                k.W_SCALARS: (k.SCALARS,)}
+        return RigData(floats, ints, work)
+
+    def _read_loads(self) -> None:
+        """The loads' states into the work buffer."""
+        tyres, aero, power = self.tyres, self.aero, self.power
+        if (tyres.parameters["rear"], tyres.parameters["front"]) != self._tyre_parameters:
+            self.data = self._build()
+        views = self.data.views
+        s = views[k.W_SCALARS]
+        lags = views[k.W_LAGS]
+        for row, wheel in enumerate(WHEELS):
+            state = tyres.states[wheel]
+            lags[row] = (state.slip_force, state.slip_aligning_moment)
+        s[k.S_INTEGRAL] = self.follower.integral
+        s[k.S_SEGMENT] = self.follower.track.last_segment
+        s[k.S_AERO_DISTANCE] = aero.distance
+        previous = aero.previous_point
+        s[k.S_AERO_HAS_PREVIOUS] = previous is not None
+        s[k.S_AERO_PREVIOUS:k.S_AERO_PREVIOUS + 3] = previous or (0.0, 0.0, 0.0)
+        s[k.S_POWER_DISTANCE], s[k.S_WORK] = power.distance, power.work
+        position = power.previous_position
+        s[k.S_POWER_HAS_PREVIOUS] = position is not None
+        s[k.S_POWER_PREVIOUS:k.S_POWER_PREVIOUS + 2] = position or (0.0, 0.0)
+        s[k.S_POWER_NOW] = 0.0 if power.coasting else power.power_at(self.plant.time,
+                                                                     power.distance)
+        s[k.S_WIND:k.S_WIND + 3] = aero.wind.vector(self.plant.time, aero.distance)
+        e = self.meter.energy
+        s[k.S_ENERGY:k.S_ENERGY + 7] = (e.work_in, e.control_work, e.aero_work, e.tyre_work,
+                                        e.rolling_work, e.slip_work, e.vertical_work)
+
+    def _write_loads(self) -> None:
+        """The work buffer's states and readouts into the loads."""
+        views = self.data.views
+        s = views[k.W_SCALARS].tolist()
+        if not self.steps_taken:
+            return
+        rolling, slip, vertical = s[k.S_ROLLING_POWER:k.S_VERTICAL_POWER + 1]
+        self.tyres.record_step(views[k.W_LAGS].tolist(), views[k.W_FORCES].tolist(),
+                               views[k.W_OUTPUTS].tolist(), s[k.S_TYRE_POWER],
+                               {"rolling": rolling, "slip": slip, "vertical": vertical})
+        aero, power, follower = self.aero, self.power, self.follower
+        aero.distance = s[k.S_AERO_DISTANCE]
+        aero.previous_point = tuple(s[k.S_AERO_PREVIOUS:k.S_AERO_PREVIOUS + 3])
+        aero.force = np.array(s[k.S_AERO_FORCE:k.S_AERO_FORCE + 3])
+        aero.power, aero.apparent_speed = s[k.S_AERO_POWER], s[k.S_APPARENT_SPEED]
+        power.distance, power.work = s[k.S_POWER_DISTANCE], s[k.S_WORK]
+        power.previous_position = tuple(s[k.S_POWER_PREVIOUS:k.S_POWER_PREVIOUS + 2])
+        power.last_power = s[k.S_LAST_POWER]
+        follower.integral = s[k.S_INTEGRAL]
+        follower.track.last_segment = int(s[k.S_SEGMENT])
+        follower.last = TrackPoint(*s[k.S_POINT:k.S_POINT + 4])
+        follower.balance.roll_reference = s[k.S_ROLL_REFERENCE]
+        follower.balance.last_torque = s[k.S_TORQUE]
+        e = self.meter.energy
+        (e.work_in, e.control_work, e.aero_work, e.tyre_work, e.rolling_work, e.slip_work,
+         e.vertical_work) = s[k.S_ENERGY:k.S_ENERGY + 7]
+
+    # -- stepping ------------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """``plant.step(n)`` with the loads' forces from the kernel (module docstring)."""
+        self._read_loads()
+        self.steps_taken = 0
+        self.plant.step_driven(n, self)
+        self._write_loads()
+
+    def __call__(self, q: NDArray[np.float64], qd: NDArray[np.float64],
+                 tau: NDArray[np.float64], joint_power: float, check: bool | None) -> bool:
+        """One step's forces into ``tau`` (``BicyclePlant.step_driven``'s ``drive``): the
+        gears, then the kernel; False where the state needs the plant's status check."""
+        data = self.data
+        plant = self.plant
+        if check is None:
+            return k.rig_step(q, qd, tau, data.fdata, data.idata, data.work, data.layout,
+                              self.stack, self.blend, self.bracket, 0.0, 1.0,
+                              k.CHECK_ONLY) == k.OK
+        if self.gears is not None and q is not self._fed:
+            self.gears.shift_for(plant, float(qd[self._hub]))
+            self._fed = q
+        flags = k.CHECK if check else 0
+        for attempt in range(3):
+            code = k.rig_step(q, qd, tau, data.fdata, data.idata, data.work, data.layout,
+                              self.stack, self.blend, self.bracket, joint_power,
+                              plant.gear_ratio, flags)
+            if code == k.OK:
+                self.steps_taken += 1
+                return True
+            if code == k.BAD_STATE:
+                return False
+            if code == k.NOT_FINITE:
+                raise ModelError("force and torque must be finite", field="force",
+                                 value=math.nan)
+            # A new bracket: held from now on, or (not kept, or not found again by the
+            # kernel) its weights given for this step.
+            flags = (self._new_blend() if attempt == 0 else k.GIVEN) | (flags & ~k.CHECK)
+        raise AssertionError("unreachable: given weights always step")
+
+    def _new_blend(self) -> int:
+        """The follower's blend at the kernel's speed and curvature: held when kept
+        (``rig_step`` then weighs it), else given for this step (``GIVEN``)."""
+        s = self.data.views[k.W_SCALARS]
+        weights, stack, constants, rolls, kept = self.follower.blend_at(
+            float(s[k.S_SPEED]), float(s[k.S_POINT + 3]))
+        rows = len(weights)
+        self.stack = np.ascontiguousarray(stack)
+        if self.blend.shape[1] < rows:
+            self.blend = np.zeros((3, rows))
+        self.blend[0, :rows], self.blend[1, :rows], self.blend[2, :rows] = (
+            constants, rolls, weights)
+        bracket = self.bracket
+        bracket[:] = 0
+        if kept is None:
+            return k.GIVEN
+        key, corners = kept
+        bracket[0] = 1
+        bracket[1:9] = key
+        bracket[9] = len(corners)
+        for d, (a, b) in enumerate(corners):
+            bracket[10 + 2 * d], bracket[11 + 2 * d] = a, b
+        return 0
+
+
+def _node_dofs(plant: Any, node_name: str) -> list[int]:
+    """The skeleton dofs a body node's pose depends on."""
+    node = plant.built.nodes[node_name].node
+    return [node.getDependentGenCoordIndex(i) for i in range(node.getNumDependentGenCoords())]
