@@ -1,0 +1,126 @@
+"""The road rig's compiled step (``control.rig_step.FusedRigStep``, one ``rig_kernel``
+call a step) rides the same ride as the loads applied one by one: the kernel is their
+arithmetic operation for operation, so the plant's state, the recorded rows and the energy
+account (the power balance of paper §5, tyres §6, drag §5.3) are the same to the bit, on
+the 30 m bends and on a straight road, in calm air and in a crosswind. Only the loads'
+own distances differ, by rounding: numba's ``math.hypot`` is the C library's, CPython's its
+own (both within 1 ulp a step)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from workbench.components.drag import Wind
+from workbench.course.builders import bends_course
+from workbench.course.course import Course
+from workbench.experiments.road_rides import COURSE_DT, road_scenario
+from workbench.scenario.simulation import Simulation
+
+STEPS = 400
+"""2 s of 5 ms steps: from 10 m before the first bend well into it at 9 m/s."""
+
+
+def _road(name: str):
+    if name == "bends":
+        return bends_course(straight=10.0)
+    return Course.from_profile(np.arange(0.0, 301.0, 5.0), np.zeros(61), name="straight",
+                               synthetic=True)
+
+
+def _rides(road: str, wind: Wind) -> tuple[Simulation, Simulation]:
+    scenario = road_scenario("benchmark", power=200.0, course=_road(road), dt=COURSE_DT,
+                             speed=9.0, wind=wind, duration=STEPS * COURSE_DT)
+    fused, loads = Simulation(scenario), Simulation(scenario, fused_step=False)
+    for sim in (fused, loads):
+        sim.rig.follower.precompute(speed_range=(7.0, 11.0), max_lateral_acceleration=0.3)
+    return fused, loads
+
+
+def _state(sim: Simulation) -> list[float]:
+    skeleton = sim.plant.skeleton
+    return skeleton.getPositions().tolist() + skeleton.getVelocities().tolist()
+
+
+@pytest.mark.parametrize("road", ["bends", "straight"])
+@pytest.mark.parametrize("wind", [Wind.constant(), Wind.constant(4.0, 200.0)],
+                         ids=["calm", "crosswind"])
+def test_fused_step_rides_the_per_load_ride(road: str, wind: Wind) -> None:
+    """Every step's state equal to the bit (steps of one and the run loop's 20), the run's
+    rows and energy account equal, the loads' readouts the same."""
+    fused, loads = _rides(road, wind)
+    assert fused.fused is not None and fused.fused.applies() and loads.fused is None
+    fused.sample()
+    loads.sample()
+    for _ in range(40):
+        fused.step(1)
+        loads.step(1)
+        assert _state(fused) == _state(loads)
+    while fused.running:
+        fused.advance()
+        loads.advance()
+        assert _state(fused) == _state(loads)
+    assert loads.status == fused.status == "finished"
+    ours, theirs = fused.result(), loads.result()
+    pd.testing.assert_frame_equal(ours.frame, theirs.frame, check_exact=True)
+    assert dataclasses.asdict(ours.energy) == dataclasses.asdict(theirs.energy)
+    a, b = fused.rig, loads.rig
+    assert a.tyres.forces == b.tyres.forces and a.tyres.power == b.tyres.power
+    assert a.tyres.states == b.tyres.states
+    assert a.aero.force.tolist() == b.aero.force.tolist() and a.aero.power == b.aero.power
+    assert a.power.last_power == b.power.last_power and a.power.work == b.power.work
+    assert a.follower.integral == b.follower.integral and a.follower.last == b.follower.last
+    assert a.balance.last_torque == b.balance.last_torque
+    assert a.gears.gear == b.gears.gear
+    assert a.aero.distance == pytest.approx(b.aero.distance, rel=1e-13)
+    assert a.power.distance == pytest.approx(b.power.distance, rel=1e-13)
+    # A ride through the bends leans and shifts: the comparison saw the follower at work.
+    if road == "bends":
+        assert abs(ours.frame["roll"]).max() > 0.2
+
+
+def test_another_load_steps_load_by_load() -> None:
+    """A load the kernel does not know (here a second meter) hands the rig back to the
+    per-load path, which rides on from the same state; removing it hands it back again."""
+    fused, loads = _rides("bends", Wind.constant())
+    fused.step(50)
+    loads.step(50)
+
+    class Counter:
+        phase = "meters"
+        calls = 0
+
+        def apply(self, plant) -> None:
+            Counter.calls += 1
+
+    extra = Counter()
+    fused.plant.add_load(extra)
+    assert not fused.fused.applies()
+    fused.step(30)
+    loads.step(30)
+    assert Counter.calls == 30 and _state(fused) == _state(loads)
+    fused.plant.remove_load(extra)
+    assert fused.fused.applies()
+    fused.step(30)
+    loads.step(30)
+    assert _state(fused) == _state(loads)
+
+
+def test_fused_step_ends_a_fall_as_the_loads_do() -> None:
+    """Released leaning 0.6 rad with no time to catch it, the bicycle falls: the same step,
+    status and reason as the per-load run (the plant's own status check rules)."""
+    scenario = road_scenario("benchmark", power=200.0, course=_road("straight"),
+                             dt=COURSE_DT, speed=3.0, duration=3.0)
+    scenario = dataclasses.replace(scenario, initial=dataclasses.replace(
+        scenario.initial, roll=0.6))
+    fused, loads = Simulation(scenario), Simulation(scenario, fused_step=False)
+    assert fused.fused is not None
+    while fused.running:
+        fused.advance()
+        loads.advance()
+    assert fused.status == loads.status == "fallen"
+    assert fused.reason == loads.reason
+    assert fused.plant.time == loads.plant.time and _state(fused) == _state(loads)
