@@ -41,40 +41,47 @@ from numpy.typing import NDArray
 from ..loads.tyre_kernel import COUPLE_POWER, LATERAL_SLIP, ROLLING_POWER, SLIP_POWER, \
     TOUCHING, VERTICAL_POWER, tyre_pair
 from ..plant.chain_poses import state_reads
+from ..plant.course_kernel import course_contact, course_height, course_slope
 from .track_search import nearest_segment
 from .turn_blend import follower_torque
 
 (F_AXES, F_OFFSETS, F_CHILD_INVERSES, F_CHILDREN, F_MASSES, F_CENTRES, F_RADII,
  F_TYRE_PARAMETERS, F_SLIP_MASSES, F_STATIC_LOADS, F_PREVIEW, F_TRACK_X, F_TRACK_Y,
  F_SEGMENT_X, F_SEGMENT_Y, F_LENGTH2, F_TRACK_DISTANCE, F_TRACK_HEADING, F_TRACK_CURVATURE,
- F_SPEED_NODES, F_ACCELERATION_NODES, F_CONSTANTS,
+ F_SPEED_NODES, F_ACCELERATION_NODES, F_ROAD, F_CONSTANTS,
  I_PARENTS, I_KINDS, I_FIRST_DOFS, I_OWNERS, I_NODE_DOFS, I_COUNTS, I_WHEELS,
  I_POSITION_INDEX, I_RATE_INDEX, I_LAGGED, I_INDICES,
  W_POSES, W_JACOBIANS, W_TWISTS, W_CENTRE, W_CONTACTS, W_LAGS, W_SPIN, W_FORCES,
- W_WRENCHES, W_OUTPUTS, W_REDUCED, W_FOLLOWER_LAGS, W_SCALARS) = range(46)
+ W_WRENCHES, W_OUTPUTS, W_REDUCED, W_FOLLOWER_LAGS, W_SCALARS) = range(47)
 """Slots of the layout: F_ in the float constants, I_ in the int constants, W_ in the
 work buffer."""
 FLOAT_SLOTS = range(F_AXES, I_PARENTS)
 INT_SLOTS = range(I_PARENTS, W_POSES)
 WORK_SLOTS = range(W_POSES, W_SCALARS + 1)
 
-DT, ELEVATION, RHO, CDA, COP_HEIGHT, MIN_RATE, INTEGRAL_LIMIT, GRAVITY, \
-    SIN_FALL_ROLL, PENETRATION_LIMIT, TWO = range(11)
+(DT, ELEVATION, RHO, CDA, COP_HEIGHT, MIN_RATE, INTEGRAL_LIMIT, GRAVITY, SIN_FALL_ROLL,
+ PENETRATION_LIMIT, TWO, LATERAL_LIMIT, DECELERATION, MAX_DECELERATION, BRAKE_GAIN,
+ LEAD_TIME, TOTAL_MASS, FRONT_SHARE) = range(18)
 """Entries of the F_CONSTANTS slot. TWO is 2.0 as data: Python's ``v**2`` is the C
 library's pow(v, 2.0), which differs from v * v in the last bit for about one speed in a
-thousand; numba makes v * v of a constant exponent, the library's pow of a variable one."""
-STEER, REAR_HUB, FRONT_HUB, CRANK, DRAG_NODE, REAR_FRAME = range(6)
-"""Entries of the I_INDICES slot (CRANK -1 without a crank body)."""
+thousand; numba makes v * v of a constant exponent, the library's pow of a variable one.
+ELEVATION is NaN on a course (``plant.course_kernel``); LATERAL_LIMIT to FRONT_SHARE are
+the corner braking's (``CornerBraking``)."""
+STEER, REAR_HUB, FRONT_HUB, CRANK, DRAG_NODE, REAR_FRAME, BRAKING = range(7)
+"""Entries of the I_INDICES slot (CRANK -1 without a crank body, BRAKING 1 with corner
+braking)."""
 (S_INTEGRAL, S_AERO_DISTANCE, S_AERO_PREVIOUS, S_AERO_HAS_PREVIOUS, S_POWER_DISTANCE,
  S_POWER_PREVIOUS, S_POWER_HAS_PREVIOUS, S_WORK, S_LAST_POWER, S_AERO_FORCE, S_AERO_POWER,
  S_APPARENT_SPEED, S_TYRE_POWER, S_ROLLING_POWER, S_SLIP_POWER, S_VERTICAL_POWER, S_ENERGY,
  S_POINT, S_TORQUE, S_ROLL_REFERENCE, S_SPEED, S_SEGMENT, S_POWER_NOW, S_WIND,
- SCALARS) = (0, 1, 2, 5, 6, 7, 9, 10, 11, 12, 15, 16, 17, 18, 19, 20, 21, 28, 32, 33, 34, 35,
-             36, 37, 40)
+ S_ROAD_SEGMENT, S_COASTING, S_SPEED_LIMIT, S_BRAKING_FORCE, SCALARS) = (
+    0, 1, 2, 5, 6, 7, 9, 10, 11, 12, 15, 16, 17, 18, 19, 20, 21, 28, 32, 33, 34, 35, 36, 37,
+    40, 41, 42, 43, 44)
 """Entries of the W_SCALARS slot: S_AERO_PREVIOUS (x, y, z), S_POWER_PREVIOUS (x, y),
 S_AERO_FORCE (3), S_ENERGY (7: ``EnergyAccount``'s work_in, control_work, aero_work,
 tyre_work, rolling_work, slip_work, vertical_work), S_POINT (4: the track point's distance,
-lateral offset, heading, curvature), S_WIND (3); SCALARS entries in all."""
+lateral offset, heading, curvature), S_WIND (3), S_ROAD_SEGMENT (the course road's search
+start), S_COASTING (1.0 while braking: no drive); SCALARS entries in all."""
 CHECK, GIVEN, CHECK_ONLY = 1, 2, 4
 """Flags of ``rig_step``: check the state first; use the weights of ``blend`` row 2
 instead of the held bracket's; only check (no step)."""
@@ -192,6 +199,60 @@ def _add_wrench(tau: NDArray[np.float64], jacobian: NDArray[np.float64],
 
 
 @njit(cache=True)
+def _corner_braking(x: float, y: float, speed: float, qd: NDArray[np.float64],
+                    tau: NDArray[np.float64], joint_power: float, fdata: NDArray[np.float64],
+                    idata: NDArray[np.int64], layout: NDArray[np.int64],
+                    s: NDArray[np.float64], constants: NDArray[np.float64],
+                    indices: NDArray[np.int64]) -> float:
+    """``CornerBraking.apply``: the track point again (``Track.project``), the speed limit
+    sqrt(min over the next metres d of a / max(|kappa(s + d)|, 1e-9) + 2 b max(d - v t, 0))
+    (``limit_at``), the braking force min(m k (v - v_lim), m b_max) over it shared 60/40
+    front/rear as hub torques -F_i r tanh(omega / 0.5), and the coasting flag; returns the
+    joint power with the brakes'."""
+    xs, distances = _view1(fdata, layout, F_TRACK_X), _view1(fdata, layout, F_TRACK_DISTANCE)
+    length2 = _view1(fdata, layout, F_LENGTH2)
+    i, fraction, _, _ = _project(
+        x, y, int(s[S_SEGMENT]), xs, _view1(fdata, layout, F_TRACK_Y),
+        _view1(fdata, layout, F_SEGMENT_X), _view1(fdata, layout, F_SEGMENT_Y), length2)
+    s[S_SEGMENT] = i
+    distance = distances[i] + fraction * (distances[i + 1] - distances[i])
+    curvatures = _view1(fdata, layout, F_TRACK_CURVATURE)
+    deceleration = constants[DECELERATION]
+    lead = speed * constants[LEAD_TIME]
+    reach = speed ** constants[TWO] / (2.0 * deceleration) + lead + 10.0
+    planned = 2.0 * deceleration
+    least = np.inf
+    for step in range(int(math.ceil(reach)) if reach > 0.0 else 0):
+        ahead = float(step)
+        curvature = abs(_interp_floats(distances, curvatures, distance + ahead))
+        bend = constants[LATERAL_LIMIT] / (curvature if curvature > 1e-9 else 1e-9)
+        gap = ahead - lead
+        value = bend + planned * (gap if gap > 0.0 else 0.0)
+        if value < least:
+            least = value
+    limit = math.sqrt(least)
+    s[S_SPEED_LIMIT] = limit
+    excess = speed - limit
+    mass = constants[TOTAL_MASS]
+    force = 0.0
+    if excess > 0.0:
+        force = mass * constants[BRAKE_GAIN] * excess
+        cap = mass * constants[MAX_DECELERATION]
+        force = cap if cap < force else force
+    s[S_BRAKING_FORCE] = force
+    s[S_COASTING] = 1.0 if excess > 0.0 else 0.0
+    if force > 0.0:
+        radii = _view1(fdata, layout, F_RADII)
+        share = constants[FRONT_SHARE]
+        for hub, part, radius in ((indices[FRONT_HUB], share, radii[1]),
+                                  (indices[REAR_HUB], 1.0 - share, radii[0])):
+            torque = -(part * force * radius) * math.tanh(qd[hub] / 0.5)
+            tau[hub] += torque
+            joint_power += torque * qd[hub]
+    return joint_power
+
+
+@njit(cache=True)
 def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.float64],
              fdata: NDArray[np.float64], idata: NDArray[np.int64],
              work: NDArray[np.float64], layout: NDArray[np.int64],
@@ -203,7 +264,6 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     ``blend`` rows: the designs' constants, trim rolls, and (``GIVEN``) weights."""
     constants = _view1(fdata, layout, F_CONSTANTS)
     indices = _view1(idata, layout, I_INDICES)
-    s = _view1(work, layout, W_SCALARS)
     poses = _view3(work, layout, W_POSES)
     jacobians = _view3(work, layout, W_JACOBIANS)
     twists = _view2(work, layout, W_TWISTS)
@@ -219,6 +279,16 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
                 node_dofs, counts, _view1(fdata, layout, F_MASSES),
                 _view2(fdata, layout, F_CENTRES), _view1(idata, layout, I_WHEELS), radii,
                 constants[ELEVATION], poses, jacobians, twists, centre, contacts)
+    s = _view1(work, layout, W_SCALARS)
+    road = _view2(fdata, layout, F_ROAD)
+    road_state = s[S_ROAD_SEGMENT:S_ROAD_SEGMENT + 1]
+    road_start = road_state[0]
+    course = math.isnan(constants[ELEVATION])
+    if course:
+        wheels = _view1(idata, layout, I_WHEELS)
+        for w in range(2):
+            course_contact(poses[wheels[w]], twists[wheels[w]], radii[w], road, road_state,
+                           contacts[w])
     if flags & (CHECK | CHECK_ONLY) and _state_is_bad(q, qd, contacts, constants):
         return BAD_STATE
     if flags & CHECK_ONLY:
@@ -255,12 +325,14 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
                 and bracket[3] == j0 and bracket[4] == j1
                 and bracket[5] == (wi == 0.0) and bracket[6] == (wi == 1.0)
                 and bracket[7] == (wj == 0.0) and bracket[8] == (wj == 1.0)):
+            road_state[0] = road_start
             return NEED_BLEND
         total = 0.0
         for d in range(rows):
             a, b = bracket[10 + 2 * d], bracket[11 + 2 * d]
             raw = (1.0 - wi if a == 0 else wi) * (1.0 - wj if b == 0 else wj)
             if raw == 0.0:
+                road_state[0] = road_start
                 return NEED_BLEND
             weights[d] = raw
             total += raw
@@ -303,7 +375,8 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     crank, hub = indices[CRANK], indices[REAR_HUB]
     rate = qd[crank] if crank >= 0 else qd[hub] / gear_ratio
     floor = constants[MIN_RATE]
-    drive = s[S_POWER_NOW] / (floor if floor > rate else rate)
+    drive = (0.0 if s[S_COASTING] != 0.0 else s[S_POWER_NOW]) / (
+        floor if floor > rate else rate)
     if not math.isfinite(drive):
         return NOT_FINITE
     if crank >= 0:
@@ -329,9 +402,16 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     for k in range(lagged.shape[0]):
         follower_lags[2 * k] = lags[lagged[k], 0]
         follower_lags[2 * k + 1] = lags[lagged[k], 1]
+    height, grade = constants[ELEVATION], 0.0
+    if course:
+        slope_x, slope_y = course_slope(x, y, road, road_state)
+        if not (slope_x == 0.0 and slope_y == 0.0):
+            yaw = math.atan2(-poses[frame, 0, 1], poses[frame, 1, 1])
+            grade = slope_x * math.cos(yaw) + slope_y * math.sin(yaw)
+        height = course_height(x, y, road, road_state)
     steer, roll_reference = follower_torque(
         q, qd, _view1(idata, layout, I_POSITION_INDEX), _view1(idata, layout, I_RATE_INDEX),
-        follower_lags, constants[ELEVATION], 0.0, heading, lateral, integral, distance,
+        follower_lags, height, grade, heading, lateral, integral, distance,
         speed, _view1(fdata, layout, F_PREVIEW), distances,
         _view1(fdata, layout, F_TRACK_CURVATURE), stack, blend[0, :rows], weights,
         blend[1, :rows], _view1(work, layout, W_REDUCED))
@@ -340,6 +420,9 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     s[S_TORQUE], s[S_ROLL_REFERENCE] = steer, roll_reference
     tau[indices[STEER]] += steer
     joint_power += steer * qd[indices[STEER]]
+    if indices[BRAKING]:
+        joint_power = _corner_braking(x, y, speed, qd, tau, joint_power, fdata, idata, layout,
+                                      s, constants, indices)
     # The tyres (``TyreContactLoad.apply_for``) on this step's hub torques.
     spin = _view1(work, layout, W_SPIN)
     spin[0] = tau[hub]

@@ -26,12 +26,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..components.drag import AerodynamicLoad
+from .braking import FRONT_SHARE, CornerBraking
 from ..components.drivetrain import GearShifting
 from ..core.errors import ModelError
 from ..loads.tyres import TyreContactLoad
 from ..plant.contact_kernel import WIDTH
 from ..plant.plant import SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT
-from ..plant.road_surface import FlatRoad
+from ..plant.course_kernel import road_array
+from ..plant.road_surface import CourseRoad, FlatRoad
 from . import rig_kernel as k
 from .controllers import PowerInput
 from .track import TrackPoint
@@ -78,11 +80,11 @@ class FusedRigStep:
 
     def __init__(self, plant: Any, tyres: TyreContactLoad, aero: AerodynamicLoad,
                  power: PowerInput, gears: GearShifting | None, follower: TurnFollower,
-                 meter: Any) -> None:
+                 braking: CornerBraking | None, meter: Any) -> None:
         self.plant = plant
         self.tyres, self.aero, self.power, self.gears = tyres, aero, power, gears
-        self.follower, self.meter = follower, meter
-        self.loads = [load for load in (aero, gears, power, follower, tyres, meter)
+        self.follower, self.braking, self.meter = follower, braking, meter
+        self.loads = [load for load in (aero, gears, power, follower, braking, tyres, meter)
                       if load is not None]
         """The plant's loads, in their order, that this step stands for."""
         self._hub = plant.dof["rear_hub"]
@@ -97,17 +99,21 @@ class FusedRigStep:
 
     @classmethod
     def for_loads(cls, plant: Any, *, tyres: Any, aero: Any, power: Any, gears: Any,
-                  follower: Any, meter: Any) -> "FusedRigStep | None":
+                  follower: Any, braking: Any = None, meter: Any) -> "FusedRigStep | None":
         """The fused step of these loads on ``plant``, or None where ``rig_kernel`` does not
-        cover them (module docstring): a flat road, a tyre plant stepped by the fast
-        stepper with no constraints or springs and compiled poses, exactly these kinds,
-        the drag on a body whose node moves neither wheel's spin."""
+        cover them (module docstring): a flat road or a course's, a tyre plant stepped by
+        the fast stepper with no constraints or springs and compiled poses, exactly these
+        kinds (``braking`` a ``CornerBraking`` of the follower's track and this power, or
+        None), the drag on a body whose node moves neither wheel's spin."""
         integrator = getattr(plant, "integrator", None)
         if not (type(tyres) is TyreContactLoad and type(aero) is AerodynamicLoad
                 and type(power) is PowerInput and type(follower) is TurnFollower
                 and (gears is None or type(gears) is GearShifting) and meter is not None
                 and getattr(plant, "contact", None) == "tyre"
-                and isinstance(plant.road, FlatRoad) and plant.chain.exact
+                and type(plant.road) in (FlatRoad, CourseRoad) and plant.chain.exact
+                and (braking is None or (type(braking) is CornerBraking
+                                         and braking.track is follower.track
+                                         and braking.power is power))
                 and getattr(integrator, "name", None) == "fast" and integrator.m == 0
                 and not plant.springs and follower.tyre_load is tyres):
             return None
@@ -117,7 +123,7 @@ class FusedRigStep:
             spins.add(plant.dof["crank"])
         if node is None or spins & set(_node_dofs(plant, node)):
             return None
-        fused = cls(plant, tyres, aero, power, gears, follower, meter)
+        fused = cls(plant, tyres, aero, power, gears, follower, braking, meter)
         return fused if fused.applies() else None
 
     def applies(self) -> bool:
@@ -140,6 +146,11 @@ class FusedRigStep:
                  for name, record in plant.built.nodes.items()}
         wheels = np.array([nodes[f"{w}_wheel"] for w in WHEELS], dtype=np.int64)
         crank = plant.dof["crank"] if plant.built.has_crank else -1
+        road = plant.road
+        course = isinstance(road, CourseRoad)
+        braking = self.braking
+        brakes = [braking.lateral_limit, braking.deceleration, braking.max_deceleration,
+                  braking.gain, braking.lead_time] if braking is not None else [0.0] * 5
         floats = {
             k.F_AXES: chain.axes, k.F_OFFSETS: chain.offsets,
             k.F_CHILD_INVERSES: chain.child_inverses, k.F_CHILDREN: chain.children,
@@ -151,10 +162,12 @@ class FusedRigStep:
             k.F_TRACK_DISTANCE: track.distance, k.F_TRACK_HEADING: track.heading,
             k.F_TRACK_CURVATURE: track.curvature, k.F_SPEED_NODES: follower.speeds,
             k.F_ACCELERATION_NODES: follower.accelerations,
+            k.F_ROAD: road_array(road) if course else np.zeros((8, 1)),
             k.F_CONSTANTS: np.array([
-                plant.dt, plant.road.elevation, self.aero.rho, self.aero.cda,
-                self.aero.cop_height, self.power.min_rate, follower.integral_limit,
-                follower.gravity, SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT, 2.0])}
+                plant.dt, math.nan if course else road.elevation, self.aero.rho,
+                self.aero.cda, self.aero.cop_height, self.power.min_rate,
+                follower.integral_limit, follower.gravity, SIN_FALL_ROLL,
+                TYRE_PENETRATION_LIMIT, 2.0, *brakes, plant.total_mass, FRONT_SHARE])}
         ints = {
             k.I_PARENTS: chain.parents, k.I_KINDS: chain.kinds,
             k.I_FIRST_DOFS: chain.first_dofs, k.I_OWNERS: chain.owners,
@@ -166,7 +179,8 @@ class FusedRigStep:
             k.I_INDICES: np.array([plant.dof["steer"], plant.dof["rear_hub"],
                                    plant.dof["front_hub"], crank,
                                    nodes[plant.built.body_node[self.aero.carrier(plant)]],
-                                   nodes["rear_frame"]], dtype=np.int64)}
+                                   nodes["rear_frame"], braking is not None],
+                                  dtype=np.int64)}
         count, width = chain.parents.size, chain.dofs.shape[1]
         work = {k.W_POSES: (count, 4, 4), k.W_JACOBIANS: (count, 6, width),
                 k.W_TWISTS: (count, 6), k.W_CENTRE: (3,), k.W_CONTACTS: (2, WIDTH),
@@ -197,8 +211,11 @@ class FusedRigStep:
         position = power.previous_position
         s[k.S_POWER_HAS_PREVIOUS] = position is not None
         s[k.S_POWER_PREVIOUS:k.S_POWER_PREVIOUS + 2] = position or (0.0, 0.0)
-        s[k.S_POWER_NOW] = 0.0 if power.coasting else power.power_at(self.plant.time,
-                                                                     power.distance)
+        s[k.S_POWER_NOW] = power.power_at(self.plant.time, power.distance)
+        s[k.S_COASTING] = power.coasting
+        road = self.plant.road
+        if isinstance(road, CourseRoad):
+            s[k.S_ROAD_SEGMENT] = road.last_segment
         s[k.S_WIND:k.S_WIND + 3] = aero.wind.vector(self.plant.time, aero.distance)
         e = self.meter.energy
         s[k.S_ENERGY:k.S_ENERGY + 7] = (e.work_in, e.control_work, e.aero_work, e.tyre_work,
@@ -227,6 +244,13 @@ class FusedRigStep:
         follower.last = TrackPoint(*s[k.S_POINT:k.S_POINT + 4])
         follower.balance.roll_reference = s[k.S_ROLL_REFERENCE]
         follower.balance.last_torque = s[k.S_TORQUE]
+        power.coasting = s[k.S_COASTING] != 0.0
+        if self.braking is not None:
+            self.braking.speed_limit = s[k.S_SPEED_LIMIT]
+            self.braking.braking_force = s[k.S_BRAKING_FORCE]
+        road = self.plant.road
+        if isinstance(road, CourseRoad):
+            road.last_segment = int(s[k.S_ROAD_SEGMENT])
         e = self.meter.energy
         (e.work_in, e.control_work, e.aero_work, e.tyre_work, e.rolling_work, e.slip_work,
          e.vertical_work) = s[k.S_ENERGY:k.S_ENERGY + 7]

@@ -109,7 +109,8 @@ class CourseRoad:
         self.segment = np.diff(np.stack([self.x, self.y], axis=1), axis=0)
         self.segment_length2 = np.maximum(np.sum(self.segment**2, axis=1), 1e-18)
         self.gradient = np.diff(self.z) / np.maximum(np.diff(self.distance), 1e-9)
-        self._last = 0
+        self.last_segment = 0
+        """The segment of the last answer, where the nearest-point search starts."""
 
     def _nearest(self, x: float, y: float) -> tuple[int, float]:
         """Index of the nearest segment to world (x, y) and the fraction along it. Searches a
@@ -117,7 +118,7 @@ class CourseRoad:
         whole course when the best segment lies on the window's edge."""
         px, py = x + self.offset[0], y + self.offset[1]
         count = self.segment.shape[0]
-        lo, hi = max(self._last - 50, 0), min(self._last + 51, count)
+        lo, hi = max(self.last_segment - 50, 0), min(self.last_segment + 51, count)
         for first, last in ((lo, hi), (0, count)):
             seg = self.segment[first:last]
             rel_x = px - self.x[first:last]
@@ -127,8 +128,8 @@ class CourseRoad:
             k = int(np.argmin((rel_x - t * seg[:, 0]) ** 2 + (rel_y - t * seg[:, 1]) ** 2))
             inside = (k > 0 or first == 0) and (k < last - first - 1 or last == count)
             if inside or (first, last) == (0, count):
-                self._last = first + k
-                return self._last, float(t[k])
+                self.last_segment = first + k
+                return self.last_segment, float(t[k])
         raise AssertionError("unreachable: the whole-course search always answers")
 
     def height(self, x: float, y: float) -> float:

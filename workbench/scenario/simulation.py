@@ -83,7 +83,7 @@ class Simulation:
         if fused_step and self.meter is not None:
             self.fused = FusedRigStep.for_loads(
                 self.plant, tyres=rig.tyres, aero=rig.aero, power=rig.power, gears=rig.gears,
-                follower=rig.follower, meter=self.meter)
+                follower=rig.follower, braking=next(iter(rig.extra), None), meter=self.meter)
         finish = scenario.finish_m
         self.bar = tqdm(total=round(finish if finish is not None else scenario.time_limit),
                         unit="m" if finish is not None else "s", leave=False,
