@@ -14,7 +14,8 @@ from numpy.typing import NDArray
 
 from .contact import CONTACT_ITERATIONS, ContactValues, WheelContact
 from .contact_kernel import WIDTH, flat_contacts
-from .road_surface import FlatRoad
+from .course_kernel import course_contact, road_array
+from .road_surface import CourseRoad, FlatRoad
 
 if TYPE_CHECKING:
     from .road_surface import RoadSurface
@@ -35,6 +36,8 @@ class PlantContacts:
     _world_jacobian: Any
     _twist: Any
     _reads: Any
+    _node_index: dict[str, int]
+    _road_rows: tuple[Any, Any]
     chain: Any
     velocities: Any
     """(``PlantReadouts``: the per-state cache, poses, Jacobians, twists and rates.)"""
@@ -46,7 +49,7 @@ class PlantContacts:
         key = ("ground_point", wheel)
         point = cache.get(key)
         if point is None:
-            if isinstance(self.road, FlatRoad):
+            if self._compiled_contacts():
                 point = tuple(self.wheel_contact_array()[WHEELS.index(wheel), 0:3].tolist())
             else:
                 point = self._rim_contact(wheel)[0]
@@ -67,7 +70,7 @@ class PlantContacts:
         step (the per-step readers' form; the list is shared, do not modify it)."""
         if self._values_cache[0] == self._version:
             return self._values_cache[1]
-        if isinstance(self.road, FlatRoad):
+        if self._compiled_contacts():
             values = [ContactValues(wheel, tuple(row[0:3]), tuple(row[3:6]),
                                     tuple(row[6:9]), tuple(row[9:12]), tuple(row[12:15]),
                                     row[15], row[16], row[17], f"{wheel}_wheel",
@@ -93,6 +96,9 @@ class PlantContacts:
                 rows = cache["contact_array"] = self._reads()[4]
                 return rows
             rows = cache["contact_array"] = np.empty((2, WIDTH))
+            if isinstance(road, CourseRoad) and self.chain.exact:
+                self._course_contacts(road, rows)
+                return rows
             if isinstance(road, FlatRoad):
                 flat_contacts(self._pose("rear_wheel"), *self._world_jacobian("rear_wheel"),
                               self._pose("front_wheel"), *self._world_jacobian("front_wheel"),
@@ -104,6 +110,27 @@ class PlantContacts:
                               *c.contact_velocity, c.spin_rate, c.camber, c.penetration,
                               *c.angular_velocity, *self._rim_contact(c.wheel)[3])
         return rows
+
+    def _compiled_contacts(self) -> bool:
+        """Whether ``wheel_contact_array`` comes from one compiled call (a flat road, or a
+        course's with the compiled poses)."""
+        road = self.road
+        return isinstance(road, FlatRoad) or (isinstance(road, CourseRoad)
+                                              and self.chain.exact)
+
+    def _course_contacts(self, road: CourseRoad, rows: NDArray[np.float64]) -> None:
+        """``rows`` <- both wheels' contacts on a course's road from the compiled poses and
+        twists (``course_kernel.course_contact``: ``_wheel_contact``'s equations, the road's
+        nearest-point searches in its order, rear then front, its search start kept)."""
+        if self._road_rows[0] is not road:
+            self._road_rows = (road, road_array(road))
+        polyline = self._road_rows[1]
+        poses, _, twists, *_ = self._reads()
+        state = np.array([float(road.last_segment)])
+        for row, wheel in zip(rows, WHEELS):
+            k = self._node_index[f"{wheel}_wheel"]
+            course_contact(poses[k], twists[k], self.wheel_radius[wheel], polyline, state, row)
+        road.last_segment = int(state[0])
 
     def _rim_contact(self, wheel: str) -> tuple[tuple[float, float, float], ...]:
         """(contact point p, road normal n, axis a, centre c) of a wheel as floats: the rim

@@ -199,6 +199,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self._world = dart.dynamics.Frame.World()
         self._contacts_cache: tuple[int, list[Any]] = (-1, [])
         self._values_cache: tuple[int, list[Any]] = (-1, [])
+        self._road_rows: tuple[Any, Any] = (None, None)  # a course road and its polyline
         self.reset(speed=0.0)
 
     # ------------------------------------------------------------------ set-up
