@@ -16,8 +16,11 @@ import pytest
 
 from workbench.components.drag import Wind
 from workbench.course.builders import bends_course
+from workbench.core.paths import COURSES_DIR
 from workbench.course.course import Course
+from workbench.course.course_files import read_course
 from workbench.experiments.road_rides import COURSE_DT, road_scenario
+from workbench.plant.road_surface import CourseRoad
 from workbench.scenario.simulation import Simulation
 
 STEPS = 400
@@ -27,13 +30,17 @@ STEPS = 400
 def _road(name: str):
     if name == "bends":
         return bends_course(straight=10.0)
+    if name == "loop":  # 100 m into the validation table's loop: its first bend ahead
+        return read_course(COURSES_DIR / "loop_with_bends.gpx").segment(1400.0, 1700.0)
     return Course.from_profile(np.arange(0.0, 301.0, 5.0), np.zeros(61), name="straight",
                                synthetic=True)
 
 
 def _rides(road: str, wind: Wind) -> tuple[Simulation, Simulation]:
+    # On the loop the rider brakes for the bends from the start (a 0.02 g limit).
     scenario = road_scenario("benchmark", power=200.0, course=_road(road), dt=COURSE_DT,
-                             speed=9.0, wind=wind, duration=STEPS * COURSE_DT)
+                             speed=9.0, wind=wind, duration=STEPS * COURSE_DT,
+                             cornering_limit_g=0.02 if road == "loop" else None)
     fused, loads = Simulation(scenario), Simulation(scenario, fused_step=False)
     for sim in (fused, loads):
         sim.rig.follower.precompute(speed_range=(7.0, 11.0), max_lateral_acceleration=0.3)
@@ -45,12 +52,17 @@ def _state(sim: Simulation) -> list[float]:
     return skeleton.getPositions().tolist() + skeleton.getVelocities().tolist()
 
 
-@pytest.mark.parametrize("road", ["bends", "straight"])
-@pytest.mark.parametrize("wind", [Wind.constant(), Wind.constant(4.0, 200.0)],
-                         ids=["calm", "crosswind"])
+@pytest.mark.parametrize("road, wind", [
+    ("bends", Wind.constant()), ("bends", Wind.constant(4.0, 200.0)),
+    ("straight", Wind.constant()), ("straight", Wind.constant(4.0, 200.0)),
+    ("loop", Wind.constant(3.0, 90.0))], ids=["bends-calm", "bends-crosswind",
+                                              "straight-calm", "straight-crosswind",
+                                              "loop-braking-wind"])
 def test_fused_step_rides_the_per_load_ride(road: str, wind: Wind) -> None:
-    """Every step's state equal to the bit (steps of one and the run loop's 20), the run's
-    rows and energy account equal, the loads' readouts the same."""
+    """Every step's state equal to the bit (steps of one and the run loop's), the run's
+    rows and energy account equal, the loads' readouts the same: on the 30 m bends, on a
+    straight road, and on the loop of the validation table (its road's height under the
+    wheels) braking for its first bend."""
     fused, loads = _rides(road, wind)
     assert fused.fused is not None and fused.fused.applies() and loads.fused is None
     fused.sample()
@@ -77,9 +89,14 @@ def test_fused_step_rides_the_per_load_ride(road: str, wind: Wind) -> None:
     assert a.gears.gear == b.gears.gear
     assert a.aero.distance == pytest.approx(b.aero.distance, rel=1e-13)
     assert a.power.distance == pytest.approx(b.power.distance, rel=1e-13)
-    # A ride through the bends leans and shifts: the comparison saw the follower at work.
+    # The comparison saw the follower lean into the bends, and the brakes at work.
     if road == "bends":
         assert abs(ours.frame["roll"]).max() > 0.2
+    if road == "loop":
+        assert isinstance(fused.plant.road, CourseRoad)
+        assert a.extra[0].braking_force == b.extra[0].braking_force > 0.0
+        assert a.extra[0].speed_limit == b.extra[0].speed_limit
+        assert fused.plant.road.last_segment == loads.plant.road.last_segment
 
 
 def test_another_load_steps_load_by_load() -> None:
