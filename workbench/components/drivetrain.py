@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Mapping
 
 from ..core.checks import check_finite
@@ -49,8 +50,10 @@ class Gear:
     chainring: int
     sprocket: int
 
-    @property
+    @cached_property
     def ratio(self) -> float:
+        """chainring / sprocket (worked out once: the shifter reads it several times a
+        step)."""
         return self.chainring / self.sprocket
 
     def __str__(self) -> str:
@@ -186,10 +189,12 @@ class AutomaticShifter:
         return self.gear
 
     def _track_rate(self, time: float, cadence_rpm: float) -> None:
-        wheel = cadence_rpm * self.ratio  # proportional to the wheel rate: no jump at a shift
-        if self._previous is not None and time > self._previous[0]:
-            step = time - self._previous[0]
-            rate = (wheel - self._previous[1]) / step / self.ratio
+        ratio = self.gears[self.gear_index].ratio
+        wheel = cadence_rpm * ratio  # proportional to the wheel rate: no jump at a shift
+        previous = self._previous
+        if previous is not None and time > previous[0]:
+            step = time - previous[0]
+            rate = (wheel - previous[1]) / step / ratio
             self.cadence_rate += step / (self.rate_tau_s + step) * (rate - self.cadence_rate)
         self._previous = (time, wheel)
 
