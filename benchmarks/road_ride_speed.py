@@ -12,7 +12,10 @@ starting 10 m before the first bend so that the run is in the bends (each rig ru
 (``rider_joints=True``: legs and arms on their own joints, feet on the pedals by constraint
 rows) pedalling 200 W through its legs (``JointedPedalling``) at 1 ms, rolling without slip,
 against a bare ``World.step`` of its skeleton; it runs ``JOINTED_SECONDS`` (it is not
-balanced: it falls after about 1.7 s). Issue 12 asks 50x real time on the bends course and
+balanced: it falls after about 1.7 s). The bends rig is stepped by its compiled step
+(``workbench.control.rig_step``: one compiled call a step for all its loads) and, on the
+next line, load by load as any other rig is (``Simulation(fused_step=False)``); ``--loads``
+times the load-by-load path (the compiled step has no loads to time). Issue 12 asks 50x real time on the bends course and
 10x real time for the jointed rider at 1 ms. ``--clock cpu`` times with this thread's CPU time
 (``time.thread_time``) instead of the wall clock: on a shared machine it leaves out the
 moments the process waits for a core. Building (LQR designs,
@@ -85,10 +88,11 @@ def tyres_only(steps: int) -> Callable[[], None]:
     return lambda: plant.step(steps)
 
 
-def road_rig(model: str, seconds: float, **options) -> Simulation:
+def road_rig(model: str, seconds: float, fused: bool = True, **options) -> Simulation:
     """The one run loop's simulation of a road scenario of ``seconds`` (its ``rig`` holds the
-    loads)."""
-    return Simulation(road_scenario(model, duration=seconds, **options))
+    loads), stepped by the rig's compiled step where it applies unless ``fused`` is
+    False."""
+    return Simulation(road_scenario(model, duration=seconds, **options), fused_step=fused)
 
 
 def run(simulation: Simulation, duration: float) -> None:
@@ -100,16 +104,16 @@ def straight_rig(seconds: float) -> Callable[[], None]:
     return lambda: run(rig, duration=seconds)
 
 
-def bends_rig(seconds: float) -> Simulation:
-    rig = road_rig("benchmark", seconds, power=200.0, course=bends_course(straight=10.0),
+def bends_rig(seconds: float, fused: bool = True) -> Simulation:
+    rig = road_rig("benchmark", seconds, fused, power=200.0, course=bends_course(straight=10.0),
                    dt=COURSE_DT, speed=SPEED)
     # 9 m/s in a 30 m bend is 0.28 g: design the nodes around it before the clock starts.
     rig.rig.follower.precompute(speed_range=(7.0, 11.0), max_lateral_acceleration=0.3)
     return rig
 
 
-def course_rig(seconds: float) -> Callable[[], None]:
-    rig = bends_rig(seconds)
+def course_rig(seconds: float, fused: bool = True) -> Callable[[], None]:
+    rig = bends_rig(seconds, fused)
     return lambda: run(rig, duration=seconds)
 
 
@@ -143,7 +147,7 @@ def jointed_skeleton() -> Any:
 def load_breakdown(seconds: float) -> Counter:
     """Mean microseconds a bends step spends in each load's ``apply`` and in the plant's
     own step (``plant.step`` less the loads)."""
-    rig = bends_rig(seconds)
+    rig = bends_rig(seconds, fused=False)
     plant = rig.plant
     spent: Counter = Counter()
 
@@ -200,6 +204,8 @@ def main() -> None:
     tyres = best_of(lambda: tyres_only(steps), args.repeats) / steps * 1e6
     straight = best_of(lambda: straight_rig(args.seconds), args.repeats) / steps * 1e6
     course = best_of(lambda: course_rig(args.seconds), args.repeats) / course_steps * 1e6
+    per_load = best_of(lambda: course_rig(args.seconds, fused=False),
+                       args.repeats) / course_steps * 1e6
     jointed_steps = round(JOINTED_SECONDS / JOINTED_DT)
     bare_rider = best_of(bare_world(jointed_steps, jointed_skeleton),
                          args.repeats) / jointed_steps * 1e6
@@ -213,6 +219,7 @@ def main() -> None:
     print(line("tyre plant, tyre load only", tyres, bare, DT))
     print(line("road rig, flat road", straight, bare, DT))
     print(line("road rig, bends course", course, bare_course, COURSE_DT))
+    print(line("  the same, load by load", per_load, bare_course, COURSE_DT))
     print(line("bare World.step, jointed rider", bare_rider, bare_rider, JOINTED_DT))
     print(line("jointed rider pedalling, rolling", rider, bare_rider, JOINTED_DT))
     if args.loads:

@@ -88,7 +88,7 @@ class FusedRigStep:
                       if load is not None]
         """The plant's loads, in their order, that this step stands for."""
         self._hub = plant.dof["rear_hub"]
-        self._tyre_parameters: tuple[Any, Any] | None = None
+        self._built_for: tuple[Any, ...] = ()
         self.data = self._build()
         self.stack = np.zeros((1, 1))
         self.blend = np.zeros((3, 4))
@@ -141,7 +141,7 @@ class FusedRigStep:
         plant, follower, tyres = self.plant, self.follower, self.tyres
         chain, track, lin = plant.chain, follower.track, follower.linearisation
         _, _, parameters, radii, slip_masses, static_loads, *_ = tyres.kernel_arrays(plant)
-        self._tyre_parameters = (tyres.parameters["rear"], tyres.parameters["front"])
+        self._built_for = self._parameters()
         nodes = {name: record.node.getIndexInSkeleton()
                  for name, record in plant.built.nodes.items()}
         wheels = np.array([nodes[f"{w}_wheel"] for w in WHEELS], dtype=np.int64)
@@ -190,10 +190,22 @@ class FusedRigStep:
                 k.W_SCALARS: (k.SCALARS,)}
         return RigData(floats, ints, work)
 
+    def _parameters(self) -> tuple[Any, ...]:
+        """What the constant buffers are built from (the loads' parameters, the plant's
+        road and step, the follower's track), to rebuild them when one changes."""
+        aero, braking, follower = self.aero, self.braking, self.follower
+        return (self.tyres.parameters["rear"], self.tyres.parameters["front"],
+                self.plant.road, self.plant.dt, aero.rho, aero.cda, aero.cop_height,
+                aero.body, self.power.min_rate, follower.track, follower.integral_limit,
+                None if braking is None else (braking.lateral_limit, braking.deceleration,
+                                              braking.max_deceleration, braking.gain,
+                                              braking.lead_time))
+
     def _read_loads(self) -> None:
-        """The loads' states into the work buffer."""
+        """The loads' states into the work buffer (the constants rebuilt first if a
+        parameter changed)."""
         tyres, aero, power = self.tyres, self.aero, self.power
-        if (tyres.parameters["rear"], tyres.parameters["front"]) != self._tyre_parameters:
+        if self._parameters() != self._built_for:
             self.data = self._build()
         views = self.data.views
         s = views[k.W_SCALARS]
