@@ -43,7 +43,7 @@ from ..loads.tyre_kernel import COUPLE_POWER, LATERAL_SLIP, ROLLING_POWER, SLIP_
 from ..plant.chain_poses import state_reads
 from ..plant.course_kernel import course_contact, course_height, course_slope
 from .track_search import nearest_segment
-from .turn_blend import follower_torque
+from .turn_blend import follower_torque, interp_forward
 
 (F_AXES, F_OFFSETS, F_CHILD_INVERSES, F_CHILDREN, F_MASSES, F_CENTRES, F_RADII,
  F_TYRE_PARAMETERS, F_SLIP_MASSES, F_STATIC_LOADS, F_PREVIEW, F_TRACK_X, F_TRACK_Y,
@@ -136,6 +136,19 @@ def _interp_floats(xp: NDArray[np.float64], fp: NDArray[np.float64], x: float) -
 
 
 @njit(cache=True)
+def _node_below(xp: NDArray[np.float64], x: float) -> int:
+    """The node j with xp[j] <= x < xp[j + 1] (``bisect_right`` - 1), 0 below the first."""
+    lo, hi = 0, xp.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if x < xp[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return max(lo - 1, 0)
+
+
+@njit(cache=True)
 def _project(x: float, y: float, last: int, xs: NDArray[np.float64], ys: NDArray[np.float64],
              segment_x: NDArray[np.float64], segment_y: NDArray[np.float64],
              length2: NDArray[np.float64]) -> tuple[int, float, float, float]:
@@ -222,9 +235,11 @@ def _corner_braking(x: float, y: float, speed: float, qd: NDArray[np.float64],
     reach = speed ** constants[TWO] / (2.0 * deceleration) + lead + 10.0
     planned = 2.0 * deceleration
     least = np.inf
+    j = _node_below(distances, distance)
     for step in range(int(math.ceil(reach)) if reach > 0.0 else 0):
         ahead = float(step)
-        curvature = abs(_interp_floats(distances, curvatures, distance + ahead))
+        value, j = interp_forward(distances, curvatures, distance + ahead, j)
+        curvature = abs(value)
         bend = constants[LATERAL_LIMIT] / (curvature if curvature > 1e-9 else 1e-9)
         gap = ahead - lead
         value = bend + planned * (gap if gap > 0.0 else 0.0)

@@ -24,8 +24,8 @@ from numpy.typing import NDArray
 
 
 @njit(cache=True)
-def _interp(xp: NDArray[np.float64], fp: NDArray[np.float64], x: float, start: int
-            ) -> tuple[float, int]:
+def interp_forward(xp: NDArray[np.float64], fp: NDArray[np.float64], x: float, start: int
+                   ) -> tuple[float, int]:
     """(fp at x by linear interpolation, held beyond the ends; the node index j with
     xp[j] <= x, searched forwards from ``start``, for the next, larger x)."""
     n = xp.shape[0]
@@ -63,8 +63,8 @@ def blend_responses(stack: NDArray[np.float64], state: NDArray[np.float64], head
     z[n + 2] = integral
     j = 0
     for k in range(m):
-        z[n + 3 + k], j = _interp(track_distance, track_curvature,
-                                  distance + speed * preview_times[k], j)
+        z[n + 3 + k], j = interp_forward(track_distance, track_curvature,
+                                         distance + speed * preview_times[k], j)
     rows = stack.shape[0]
     out = np.empty(rows)
     for d in range(rows):
