@@ -24,8 +24,8 @@ import argparse
 import os
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
@@ -41,7 +41,7 @@ SHARED_RIDES = Path(os.environ.get("WORKBENCH_SHARED_RIDES",
 EDGE810 = SHARED_RIDES / "fitparse_Edge810-Vector-2013-08-16-15-35-10.fit"
 RIDE_S = 4887.0
 """The 3D plant's time over the Edge 810 ride at these settings (docs/road_plant.md)."""
-SETTINGS = dict(power=200.0, mass=80.0, cda=0.32, crr=0.004, rho=1.226, speed=8.0)
+SETTINGS = {"power": 200.0, "mass": 80.0, "cda": 0.32, "crr": 0.004, "rho": 1.226, "speed": 8.0}
 CLOCKS = {"wall": time.perf_counter, "cpu": time.process_time}
 
 

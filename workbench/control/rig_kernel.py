@@ -38,8 +38,14 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from ..loads.tyre_kernel import COUPLE_POWER, LATERAL_SLIP, ROLLING_POWER, SLIP_POWER, \
-    TOUCHING, VERTICAL_POWER, tyre_pair
+from ..loads.tyre_kernel import (
+    COUPLE_POWER,
+    ROLLING_POWER,
+    SLIP_POWER,
+    TOUCHING,
+    VERTICAL_POWER,
+    tyre_pair,
+)
 from ..plant.chain_poses import state_reads
 from ..plant.course_kernel import course_contact, course_height, course_slope
 from .track_search import nearest_segment
@@ -55,8 +61,6 @@ from .turn_blend import follower_torque, interp_forward
  W_WRENCHES, W_OUTPUTS, W_REDUCED, W_FOLLOWER_LAGS, W_SCALARS) = range(47)
 """Slots of the layout: F_ in the float constants, I_ in the int constants, W_ in the
 work buffer."""
-FLOAT_SLOTS = range(F_AXES, I_PARENTS)
-INT_SLOTS = range(I_PARENTS, W_POSES)
 WORK_SLOTS = range(W_POSES, W_SCALARS + 1)
 
 (DT, ELEVATION, RHO, CDA, COP_HEIGHT, MIN_RATE, INTEGRAL_LIMIT, GRAVITY, SIN_FALL_ROLL,

@@ -26,15 +26,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..components.drag import AerodynamicLoad
-from .braking import FRONT_SHARE, CornerBraking
 from ..components.drivetrain import GearShifting
 from ..core.errors import ModelError
 from ..loads.tyres import TyreContactLoad
 from ..plant.contact_kernel import WIDTH
-from ..plant.plant import SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT
 from ..plant.course_kernel import road_array
+from ..plant.plant import SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT
 from ..plant.road_surface import CourseRoad, FlatRoad
 from . import rig_kernel as k
+from .braking import FRONT_SHARE, CornerBraking
 from .controllers import PowerInput
 from .track import TrackPoint
 from .turn_blend import index_array
@@ -99,7 +99,7 @@ class FusedRigStep:
 
     @classmethod
     def for_loads(cls, plant: Any, *, tyres: Any, aero: Any, power: Any, gears: Any,
-                  follower: Any, braking: Any = None, meter: Any) -> "FusedRigStep | None":
+                  follower: Any, braking: Any = None, meter: Any) -> FusedRigStep | None:
         """The fused step of these loads on ``plant``, or None where ``rig_kernel`` does not
         cover them (module docstring): a flat road or a course's, a tyre plant stepped by
         the fast stepper with no constraints or springs and compiled poses, exactly these
@@ -110,12 +110,13 @@ class FusedRigStep:
                 and type(power) is PowerInput and type(follower) is TurnFollower
                 and (gears is None or type(gears) is GearShifting) and meter is not None
                 and getattr(plant, "contact", None) == "tyre"
-                and type(plant.road) in (FlatRoad, CourseRoad) and plant.chain.exact
+                and type(getattr(plant, "road", None)) in (FlatRoad, CourseRoad)
+                and getattr(getattr(plant, "chain", None), "exact", False)
                 and (braking is None or (type(braking) is CornerBraking
                                          and braking.track is follower.track
                                          and braking.power is power))
                 and getattr(integrator, "name", None) == "fast" and integrator.m == 0
-                and not plant.springs and follower.tyre_load is tyres):
+                and not getattr(plant, "springs", True) and follower.tyre_load is tyres):
             return None
         node = plant.built.body_node.get(aero.carrier(plant))
         spins = {plant.dof["rear_hub"], plant.dof["front_hub"]}

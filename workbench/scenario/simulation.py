@@ -19,12 +19,14 @@ for a run with a rider, when it stalls (upright below
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable
+from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
+from ..control.rig_step import FusedRigStep
 from ..core.run_status import (
     is_stalled,
     plant_status,
@@ -32,7 +34,6 @@ from ..core.run_status import (
     steepest_pitch,
     time_limit_reason,
 )
-from ..control.rig_step import FusedRigStep
 from ..loads.energy_meter import EnergyAccount, EnergyMeter
 from ..model.files import Model
 from ..plant.road_surface import FlatRoad, RoadSurface
