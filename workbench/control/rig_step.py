@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from ..components.drag import AerodynamicLoad
 from ..components.drivetrain import GearShifting
+from ..components.tyre_kernel import FORCE_FIELDS
 from ..core.errors import ModelError
 from ..loads.tyres import TyreContactLoad
 from ..plant.contact_kernel import WIDTH
@@ -175,8 +176,7 @@ class FusedRigStep:
             k.I_NODE_DOFS: chain.dofs, k.I_COUNTS: chain.counts, k.I_WHEELS: wheels,
             k.I_POSITION_INDEX: index_array(plant.dof, lin.position_joints),
             k.I_RATE_INDEX: index_array(plant.dof, lin.rate_joints),
-            k.I_LAGGED: np.array([WHEELS.index(w) for w in lin.lin.lagged] or [0],
-                                 dtype=np.int64)[:len(lin.lin.lagged)],
+            k.I_LAGGED: np.array([WHEELS.index(w) for w in lin.lin.lagged], dtype=np.int64),
             k.I_INDICES: np.array([plant.dof["steer"], plant.dof["rear_hub"],
                                    plant.dof["front_hub"], crank,
                                    nodes[plant.built.body_node[self.aero.carrier(plant)]],
@@ -185,7 +185,7 @@ class FusedRigStep:
         count, width = chain.parents.size, chain.dofs.shape[1]
         work = {k.W_POSES: (count, 4, 4), k.W_JACOBIANS: (count, 6, width),
                 k.W_TWISTS: (count, 6), k.W_CENTRE: (3,), k.W_CONTACTS: (2, WIDTH),
-                k.W_LAGS: (2, 2), k.W_SPIN: (2,), k.W_FORCES: (2, 14), k.W_WRENCHES: (2, 6),
+                k.W_LAGS: (2, 2), k.W_SPIN: (2,), k.W_FORCES: (2, len(FORCE_FIELDS)), k.W_WRENCHES: (2, 6),
                 k.W_OUTPUTS: (2, 6), k.W_REDUCED: (lin.size,),
                 k.W_FOLLOWER_LAGS: (2 * len(lin.lin.lagged),),
                 k.W_SCALARS: (k.SCALARS,)}
