@@ -18,7 +18,8 @@ import viser
 from numpy.typing import NDArray
 
 from ..plant.road_surface import FlatRoad
-from .scene import ROAD_HALF_WIDTH
+from .polyline import simplified_indices
+from .scene import COURSE_BELOW, ribbon_mesh
 
 SPACING = 0.1
 """Metres between the ribbon's cross-sections (20 along the 2 m sine road's wavelength)."""
@@ -30,42 +31,37 @@ BEHIND = 10.0
 """The ribbon starts this far (m) behind the start."""
 
 BELOW = 0.002
-"""The ribbon is drawn this far (m) below the road, so the tyres show on it."""
+"""The ribbon of a surface is drawn this far (m) below the road, so the tyres show on it
+(a course's ribbon ``COURSE_BELOW``, the tolerance of its simplified centre line)."""
 
 
 def ribbon(centre: NDArray[np.float64], heading: NDArray[np.float64]) -> trimesh.Trimesh:
     """A ribbon ``ROAD_HALF_WIDTH`` either side of the centre line ``centre`` (N x 3, world
     axes) with the local ``heading`` (rad), grey shaded lighter where it is higher."""
-    normal = np.stack([-np.sin(heading), np.cos(heading), np.zeros_like(heading)], axis=1)
-    vertices = np.empty((2 * len(centre), 3))
-    vertices[0::2] = centre + ROAD_HALF_WIDTH * normal
-    vertices[1::2] = centre - ROAD_HALF_WIDTH * normal
-    k = 2 * np.arange(len(centre) - 1)
-    faces = np.concatenate([np.stack([k, k + 1, k + 2], axis=1),
-                            np.stack([k + 1, k + 3, k + 2], axis=1)])
     z = centre[:, 2]
     span = float(np.ptp(z))
     shade = 0.5 if span < 1e-9 else (z - z.min()) / span
     grey = np.clip(110.0 + 100.0 * np.broadcast_to(shade, z.shape), 0, 255)[:, None]
     rgba = np.concatenate([np.repeat(grey, 3, axis=1), np.full((len(z), 1), 255.0)],
                           axis=1).astype(np.uint8)
-    return trimesh.Trimesh(vertices=vertices, faces=faces, process=False,
-                           vertex_colors=np.repeat(rgba, 2, axis=0))
+    return ribbon_mesh(centre, heading, rgba)
 
 
 def road_centre_line(surface: Any, course: Any, *, start: tuple[float, float],
                      heading: float, length: float
                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
     """(centre line N x 3, heading N) of the road to draw, or None for a flat road."""
-    if course is not None:
-        x = np.asarray(course.x, dtype=float) - course.x[0]
-        y = np.asarray(course.y, dtype=float) - course.y[0]
-        z = np.asarray(course.z, dtype=float) - course.z[0] - BELOW
-        return np.stack([x, y, z], axis=1), np.asarray(course.heading, dtype=float)
+    if course is not None:  # the course points the drawing needs (``polyline``)
+        full = np.stack([np.asarray(course.x, dtype=float) - course.x[0],
+                         np.asarray(course.y, dtype=float) - course.y[0],
+                         np.asarray(course.z, dtype=float) - course.z[0] - COURSE_BELOW],
+                        axis=1)
+        kept = simplified_indices(full)
+        return full[kept], np.asarray(course.heading, dtype=float)[kept]
     if isinstance(surface, FlatRoad):
         return None
     end = min(length, MAX_LENGTH)
-    s = np.linspace(-BEHIND, end, int(math.ceil((end + BEHIND) / SPACING)) + 1)
+    s = np.linspace(-BEHIND, end, math.ceil((end + BEHIND) / SPACING) + 1)
     x = start[0] + s * math.cos(heading)
     y = start[1] + s * math.sin(heading)
     z = np.array([surface.height(a, b) for a, b in zip(x, y)]) - BELOW

@@ -21,11 +21,13 @@ from typing import Any
 import numpy as np
 import trimesh
 import viser
+from numba import njit
 from numpy.typing import NDArray
 
 from ..model.bodies import RigidBody
 from ..model.files import Model
 from ..model.inertia import uniform_ellipsoid_semi_axes
+from .polyline import VERTICAL_TOLERANCE, simplified_indices
 
 GROUP_COLOURS: dict[str, tuple[int, int, int]] = {
     "rear_frame": (200, 60, 50),
@@ -61,6 +63,25 @@ GRID_CELL = 1.0
 ROAD_HALF_WIDTH = 1.5
 """Half the width (m) of the drawn course ribbon."""
 
+COURSE_BELOW = VERTICAL_TOLERANCE
+"""Depth (m) the course ribbon is drawn below the road: its simplified centre line is within
+``VERTICAL_TOLERANCE`` of every course point, so the ribbon is 0-10 mm under the tyres."""
+
+
+def ribbon_mesh(centre: NDArray[np.float64], heading: NDArray[np.float64],
+                rgba: NDArray[np.uint8]) -> trimesh.Trimesh:
+    """A ribbon ``ROAD_HALF_WIDTH`` either side of the centre line ``centre`` (N x 3, world
+    axes) across the local ``heading`` (rad), each cross-section coloured ``rgba`` (N x 4)."""
+    normal = np.stack([-np.sin(heading), np.cos(heading), np.zeros_like(heading)], axis=1)
+    vertices = np.empty((2 * len(centre), 3))
+    vertices[0::2] = centre + ROAD_HALF_WIDTH * normal
+    vertices[1::2] = centre - ROAD_HALF_WIDTH * normal
+    k = 2 * np.arange(len(centre) - 1)
+    faces = np.concatenate([np.stack([k, k + 1, k + 2], axis=1),
+                            np.stack([k + 1, k + 3, k + 2], axis=1)])
+    return trimesh.Trimesh(vertices=vertices, faces=faces, process=False,
+                           vertex_colors=np.repeat(rgba, 2, axis=0))
+
 
 def principal_frame(body: RigidBody) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Semi-axes (3,) and rotation (3, 3) whose columns are the principal axes of ``body``.
@@ -75,34 +96,47 @@ def principal_frame(body: RigidBody) -> tuple[NDArray[np.float64], NDArray[np.fl
     return np.maximum(semi_axes, MIN_SEMI_AXIS), axes
 
 
+@njit(cache=True)
+def _shepperd_into(m: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+    """Quaternions (w, x, y, z) of the rotation matrices ``m`` (n, 3, 3) into ``out`` (n, 4)."""
+    for k in range(m.shape[0]):
+        r = m[k]
+        trace = r[0, 0] + r[1, 1] + r[2, 2]
+        choice, largest = 0, trace
+        for i in range(3):
+            if r[i, i] > largest:
+                choice, largest = i + 1, r[i, i]
+        if choice == 0:
+            s = 2.0 * math.sqrt(max(1.0 + trace, 1e-300))
+            out[k, 0] = 0.25 * s
+            out[k, 1] = (r[2, 1] - r[1, 2]) / s
+            out[k, 2] = (r[0, 2] - r[2, 0]) / s
+            out[k, 3] = (r[1, 0] - r[0, 1]) / s
+        else:
+            i = choice - 1
+            j, l = (i + 1) % 3, (i + 2) % 3
+            s = 2.0 * math.sqrt(max(1.0 + r[i, i] - r[j, j] - r[l, l], 1e-300))
+            out[k, 0] = (r[l, j] - r[j, l]) / s
+            out[k, 1 + i] = 0.25 * s
+            out[k, 1 + j] = (r[j, i] + r[i, j]) / s
+            out[k, 1 + l] = (r[l, i] + r[i, l]) / s
+        norm = math.sqrt(out[k, 0] ** 2 + out[k, 1] ** 2 + out[k, 2] ** 2 + out[k, 3] ** 2)
+        for c in range(4):
+            out[k, c] /= norm
+
+
 def quaternions_wxyz(rotations: NDArray[np.float64]) -> NDArray[np.float64]:
     """Unit quaternions (w, x, y, z) of rotation matrices, shape (..., 3, 3) -> (..., 4).
 
-    Shepperd's method: take the largest of 1 + trace and 1 + 2 R_ii - trace to avoid
-    dividing by a small number.
+    Shepperd's method (J. Guidance and Control 1(3), 1978): of 4 w^2 = 1 + trace and
+    4 q_i^2 = 1 + 2 R_ii - trace take the largest, so no division is by a small number; the
+    other three components follow from the off-diagonal sums and differences. Compiled: a
+    frame of road59 is 30 matrices, 0.6 ms of the event loop as a Python loop.
     """
     r = np.asarray(rotations, dtype=float)
-    flat = r.reshape(-1, 3, 3)
-    out = np.empty((flat.shape[0], 4))
-    for k, m in enumerate(flat):
-        trace = m[0, 0] + m[1, 1] + m[2, 2]
-        options = (trace, m[0, 0], m[1, 1], m[2, 2])
-        choice = int(np.argmax(options))
-        if choice == 0:
-            s = 2.0 * math.sqrt(max(1.0 + trace, 1e-300))
-            q = (0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s,
-                 (m[1, 0] - m[0, 1]) / s)
-        else:
-            i = choice - 1
-            j, k2 = (i + 1) % 3, (i + 2) % 3
-            s = 2.0 * math.sqrt(max(1.0 + m[i, i] - m[j, j] - m[k2, k2], 1e-300))
-            v = [0.0, 0.0, 0.0]
-            v[i] = 0.25 * s
-            v[j] = (m[j, i] + m[i, j]) / s
-            v[k2] = (m[k2, i] + m[i, k2]) / s
-            q = ((m[k2, j] - m[j, k2]) / s, *v)
-        out[k] = q
-    out /= np.linalg.norm(out, axis=1, keepdims=True)
+    m = np.ascontiguousarray(r.reshape(-1, 3, 3))
+    out = np.empty((m.shape[0], 4))
+    _shepperd_into(m, out)
     return out.reshape(r.shape[:-2] + (4,))
 
 
@@ -186,27 +220,23 @@ class Scene:
     def set_course(self, course: Any) -> None:
         """The course as a 3 m wide road ribbon coloured by gradient (blue downhill, grey
         level, red uphill, full colour at 8 %), in the plant's world frame: the course start
-        at the origin (``workbench.plant.CourseRoad``)."""
-        x = np.asarray(course.x, dtype=float) - course.x[0]
-        y = np.asarray(course.y, dtype=float) - course.y[0]
-        z = np.asarray(course.z, dtype=float) - course.z[0] - 0.005
-        self.course_ground = self.ground_height = float(np.min(z)) - 0.05
-        heading = np.asarray(course.heading, dtype=float)
-        normal = np.stack([-np.sin(heading), np.cos(heading), np.zeros_like(heading)], axis=1)
-        centre = np.stack([x, y, z], axis=1)
-        vertices = np.empty((2 * len(x), 3))
-        vertices[0::2] = centre + ROAD_HALF_WIDTH * normal
-        vertices[1::2] = centre - ROAD_HALF_WIDTH * normal
-        k = 2 * np.arange(len(x) - 1)
-        faces = np.concatenate([np.stack([k, k + 1, k + 2], axis=1),
-                                np.stack([k + 1, k + 3, k + 2], axis=1)])
-        gradient = np.clip(np.asarray(course.gradient, dtype=float) / 0.08, -1.0, 1.0)[:, None]
+        at the origin (``workbench.plant.CourseRoad``). Only the course points the drawing
+        needs are sent (``polyline.simplified_indices``: every dropped point within 5 cm
+        across and 5 mm in height of the drawn centre line; the default course's message
+        46 -> 25 KB, a 10 km straight's 112 KB -> 2 points)."""
+        full = np.stack([np.asarray(course.x, dtype=float) - course.x[0],
+                         np.asarray(course.y, dtype=float) - course.y[0],
+                         np.asarray(course.z, dtype=float) - course.z[0] - COURSE_BELOW],
+                        axis=1)
+        self.course_ground = self.ground_height = float(np.min(full[:, 2])) - 0.05
+        kept = simplified_indices(full)
+        gradient = np.clip(np.asarray(course.gradient, dtype=float)[kept] / 0.08, -1.0,
+                           1.0)[:, None]
         grey = np.array([150.0, 150.0, 150.0])
         colours = np.where(gradient > 0, grey + gradient * (np.array([220.0, 30.0, 30.0]) - grey),
                            grey - gradient * (np.array([30.0, 80.0, 220.0]) - grey))
-        rgba = np.concatenate([colours, np.full((len(x), 1), 255.0)], axis=1).astype(np.uint8)
-        mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False,
-                               vertex_colors=np.repeat(rgba, 2, axis=0))
+        rgba = np.concatenate([colours, np.full((len(kept), 1), 255.0)], axis=1).astype(np.uint8)
+        mesh = ribbon_mesh(full[kept], np.asarray(course.heading, dtype=float)[kept], rgba)
         if self.course_node is not None:
             self.course_node.remove()
         self.course_node = self.api.add_mesh_trimesh("/world/course", mesh)
