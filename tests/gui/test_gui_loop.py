@@ -10,6 +10,7 @@ from __future__ import annotations
 import threading
 import time
 
+import numpy as np
 import pytest
 
 from workbench.core.errors import ModelError
@@ -180,3 +181,39 @@ def test_run_totals_count_the_whole_run_and_only_the_running_time():
     assert 0.1 < totals.share_of_asked < 0.3
     assert totals.running_wall == pytest.approx(1.2, abs=0.15)
     assert totals.simulated > simulation.time + 0.05  # the time stepped before the reset counts
+
+
+def test_costly_frames_lower_the_publishing_rate_and_the_ride_stays_even():
+    """Issue 13 ("scene updates at the frame rate the client keeps up with ... the simulation
+    slows evenly instead of stuttering"): a publish that waits 40 ms for the event loop (four
+    busy tabs) asked at 30 Hz would leave the simulation thread waiting most of the time.
+    The period follows the cost: at most PUBLISH_SHARE (1/4) of the wall time publishing, so
+    about 6 frames a second instead of 30; simulated time keeps pace with wall time, and every
+    0.5 s of wall time advances it about evenly. Cheap frames again bring 30 Hz back."""
+    simulation = CountingSimulation()
+    frames: list[tuple[float, float]] = []
+    cost = {"wait": 0.04}
+
+    def publish(snapshot: float, stats: object) -> None:
+        frames.append((time.perf_counter(), snapshot))
+        time.sleep(cost["wait"])
+
+    loop = SimulationLoop(simulation, EventQueue(), publish=publish, publish_rate=30.0)
+    loop.start()
+    try:
+        time.sleep(3.0)
+        slow = [f for f in frames if f[0] > frames[0][0] + 1.0]  # after the average settles
+        rate = (len(slow) - 1) / (slow[-1][0] - slow[0][0])
+        assert 4.0 <= rate <= 7.5  # 1 / (0.04 s / 0.25) = 6.25 Hz
+        assert loop.period == pytest.approx(0.16, rel=0.25)
+        simulated = (slow[-1][1] - slow[0][1]) / (slow[-1][0] - slow[0][0])
+        assert simulated == pytest.approx(1.0, abs=0.1)
+        gaps = np.diff([t for _, t in slow])  # simulated time between frames: even
+        assert gaps.max() < 2.0 * np.median(gaps)
+        cost["wait"] = 0.0
+        time.sleep(2.5)
+        fast = [f for f in frames if f[0] > frames[-1][0] - 1.0]
+        assert len(fast) >= 22  # back near the asked 30 Hz
+        assert loop.period == pytest.approx(1.0 / 30.0, rel=0.05)
+    finally:
+        loop.stop()

@@ -8,6 +8,14 @@ seconds hands a snapshot to ``publish`` (the scene and plots). When the simulati
 up, the clock is re-anchored instead of running ever further behind, and the achieved rate
 says so.
 
+Publishing waits for viser's event loop, which every tab's drawing shares: with four tabs on
+a busy machine a 30 Hz frame could take longer than its period, the simulation thread spent
+its time waiting, and the ride went in jerks (uneven simulated time per 0.1 s). So the
+publishing period follows what a frame costs: at most ``PUBLISH_SHARE`` of the wall time is
+spent publishing (period >= cost / share, from a moving average of the cost), between the
+asked rate and ``MIN_PUBLISH_RATE``; the scene then updates at the rate the event loop keeps
+up with and the simulation keeps stepping evenly in between.
+
 A still simulation (paused, fallen, blown up, finished) publishes only when something changed
 (an event was applied, simulated time moved) and otherwise once every
 ``IDLE_PUBLISH_PERIOD``, so it costs almost nothing and streams almost nothing.
@@ -34,6 +42,15 @@ STEP_SHARE = 0.8
 """Share of each publishing period the loop may spend stepping before it publishes."""
 
 MIN_SPEED_FACTOR, MAX_SPEED_FACTOR = 0.01, 10.0
+
+PUBLISH_SHARE = 0.25
+"""Largest share of wall time the loop thread spends publishing (waiting for the event loop)."""
+
+MIN_PUBLISH_RATE = 5.0
+"""Slowest publishing rate (Hz) the period may fall to when frames are costly."""
+
+COST_SMOOTHING = 0.2
+"""Weight of the newest frame's cost in the moving average that sets the period."""
 
 IDLE_PUBLISH_PERIOD = 1.0
 """Wall seconds between publishes of a still simulation with nothing new to show."""
@@ -103,7 +120,11 @@ class SimulationLoop:
         self.events = events
         self.publish = publish
         self.on_error = on_error
-        self.period = 1.0 / publish_rate
+        self.asked_period = 1.0 / publish_rate
+        """The period asked for (1 / ``publish_rate``); ``period`` is the one in use."""
+        self.period = self.asked_period
+        self.publish_cost = 0.0
+        """Moving average (s) of the wall time one publish took."""
         self.speed_factor = speed_factor
         self.paused = paused
         self._stop = threading.Event()
@@ -214,6 +235,13 @@ class SimulationLoop:
         return RunTotals(simulated=self._simulated, running_wall=self._running_wall,
                          asked=self._asked)
 
+    def _follow_cost(self, cost: float) -> None:
+        """Set the publishing period from the moving average of a publish's wall ``cost``:
+        period = clamp(cost / PUBLISH_SHARE, asked period, 1 / MIN_PUBLISH_RATE)."""
+        self.publish_cost += COST_SMOOTHING * (cost - self.publish_cost)
+        self.period = min(max(self.asked_period, self.publish_cost / PUBLISH_SHARE),
+                          max(self.asked_period, 1.0 / MIN_PUBLISH_RATE))
+
     def _worth_publishing(self, now: float) -> bool:
         """True while running, and for a still simulation when an event was applied, its
         time moved, or ``IDLE_PUBLISH_PERIOD`` has passed since the last publish."""
@@ -250,6 +278,7 @@ class SimulationLoop:
                 except Exception as error:
                     traceback.print_exc()
                     self.on_error(f"drawing failed: {type(error).__name__}: {error}")
+                self._follow_cost(time.perf_counter() - now)
             if now >= next_frame:
                 next_frame += self.period
                 if next_frame < now - 3 * self.period:  # far behind: skip, do not burst
