@@ -16,6 +16,7 @@ and the tyre plant's eigenvalues in the tyre scenarios.
 from __future__ import annotations
 
 import math
+import concurrent.futures
 import multiprocessing
 import threading
 from concurrent.futures import ProcessPoolExecutor
@@ -48,18 +49,21 @@ _sweep_lock = threading.Lock()
 _sweep_pool: ProcessPoolExecutor | None = None
 
 
-def tyre_sweep(model: Model, tyres: tuple[TyreParameters, TyreParameters]) -> TyreStability:
+def tyre_sweep(model: Model, tyres: tuple[TyreParameters, TyreParameters]
+               ) -> concurrent.futures.Future[TyreStability]:
     """The tyre plant's weave and capsize at ``TYRE_SPEEDS`` on (rear, front) ``tyres`` (the
-    run's own, its scenario's tyre changes included) beside the knife-edge model's, computed
-    in the shared sweep process (see ``SWEEPS_PER_PROCESS``)."""
+    run's own, its scenario's tyre changes included) beside the knife-edge model's, ordered
+    from the shared sweep process (see ``SWEEPS_PER_PROCESS``): a future, which the tab's
+    ``EigenWorker`` waits for, or cancels when the tab closes or a newer sweep replaces it
+    (every tab's sweeps share the one process, 2 s each: waited for to the end, a closed
+    tab's queued sweeps kept its session alive behind them)."""
     global _sweep_pool
     with _sweep_lock:
         if _sweep_pool is None:
             _sweep_pool = ProcessPoolExecutor(
                 1, mp_context=multiprocessing.get_context("spawn"),
                 max_tasks_per_child=SWEEPS_PER_PROCESS)
-        future = _sweep_pool.submit(tyre_stability, model, TYRE_SPEEDS, tyres=tyres)
-    return future.result()
+        return _sweep_pool.submit(tyre_stability, model, TYRE_SPEEDS, tyres=tyres)
 
 
 def _speed(v: float | None) -> str:

@@ -4,10 +4,16 @@
 simulation or a browser callback, so a small worker thread computes it. Requests coalesce:
 only the newest model is computed, and ``on_result`` receives the result (or the ModelError
 message) on the worker thread.
+
+A compute that runs elsewhere (the tyre sweep, in a shared worker process) returns a
+``concurrent.futures.Future``; the worker waits for it in short slices and gives it up (cancels
+it if it has not started) when the worker stops or a newer request arrives, so a closed tab's
+worker ends at once instead of waiting behind every tab's queued sweeps.
 """
 
 from __future__ import annotations
 
+import concurrent.futures
 import threading
 from typing import Any, Callable
 
@@ -26,6 +32,13 @@ EIGEN_SPEEDS: NDArray[np.float64] = np.linspace(0.0, 10.0, 201)
 def knife_edge_sweep(model: Model) -> EigenResult:
     """The rolling (knife-edge) model's eigenvalues over ``EIGEN_SPEEDS`` (Meijaard 2007)."""
     return eigen(model, EIGEN_SPEEDS)
+
+
+SUPERSEDED = object()
+"""What ``EigenWorker._wait_for`` returns for a future given up (stop, or a newer request)."""
+
+WAIT_SLICE = 0.1
+"""Seconds between the worker's checks for a stop or a newer request while a future runs."""
 
 
 class EigenWorker:
@@ -58,6 +71,24 @@ class EigenWorker:
         self._wakeup.set()
         self._thread.join(5.0)
 
+    @property
+    def alive(self) -> bool:
+        """True while the worker thread runs."""
+        return self._thread.is_alive()
+
+    def _wait_for(self, future: concurrent.futures.Future[Any]) -> Any:
+        """``future``'s result, or ``SUPERSEDED`` (the future cancelled if it has not
+        started) once the worker is stopped or a newer request is waiting."""
+        while True:
+            try:
+                return future.result(timeout=WAIT_SLICE)
+            except concurrent.futures.TimeoutError:
+                with self._lock:
+                    superseded = self._stop or self._wanted is not None
+                if superseded:
+                    future.cancel()
+                    return SUPERSEDED
+
     def _run(self) -> None:
         while True:
             self._wakeup.wait()
@@ -71,6 +102,10 @@ class EigenWorker:
             model, inputs = wanted
             try:
                 result = self.compute(model, *inputs)
+                if isinstance(result, concurrent.futures.Future):
+                    result = self._wait_for(result)
+                    if result is SUPERSEDED:
+                        continue
             except ModelError as error:
                 self.on_error(str(error))
                 continue
