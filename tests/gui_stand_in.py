@@ -62,6 +62,9 @@ class LinearStandInPlant:
     def remove_load(self, load):
         self.loads.remove(load)
 
+    def remove_loads(self):
+        self.loads.clear()
+
     def apply_body_force(self, body_name, force_world, point_world):
         height = float(point_world[2])
         self.forces[0] += -height * float(force_world[1])

@@ -64,3 +64,31 @@ def test_sessions_opened_and_closed_do_not_grow_memory():
         bench.stop()
     print(f"resident memory growth over {SESSIONS} sessions: {growth:.1f} MB")
     assert growth < PER_SESSION_MB * SESSIONS, f"grew {growth:.1f} MB"
+
+
+def test_time_trial_resets_return_their_memory():
+    """Issue 13's soak grew 107 MB in 600 s: every Reset of the time trial left about 0.6 MB of
+    the process's memory behind (24.5 MB for 40 resets, measured), the old plant's loads
+    freed by the cyclic garbage collector with the plant (the plant refers to itself). With
+    the old plant's loads removed at the Reset (``BicyclePlant.remove_loads``): 30 resets
+    after 5 for warm-up grow resident memory by under 8 MB once freed pages are returned
+    (measured +0.6 MB; +22.5 MB without the removal)."""
+    from workbench.gui.app import Workbench as Bench
+    from workbench.gui.events import Reset
+    from workbench.gui.sessions import release_freed_memory
+
+    bench = Bench(WorkbenchOptions(port=free_port(), max_sessions=1))
+    simulation = bench.make_simulation()
+    simulation.apply(SetValue("scenario", TIME_TRIAL))
+    for _ in range(5):
+        simulation.apply(Reset())
+        simulation.step(20)
+    release_freed_memory()  # gc, then the C allocator's free pages back (malloc_trim)
+    before = resident_mb()
+    for _ in range(30):
+        simulation.apply(Reset())
+        simulation.step(20)
+    release_freed_memory()
+    growth = resident_mb() - before
+    print(f"30 time-trial resets: resident memory {growth:+.1f} MB")
+    assert growth < 8.0

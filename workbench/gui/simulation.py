@@ -257,7 +257,9 @@ class Simulation:
         self.pushes.clear()
         self.time_offset = 0.0
         self.distance = 0.0  # before the build: a planned power counts from it
-        self.plant = self._build(self.model)
+        old, self.plant = self.plant, self._build(self.model)
+        if old is not None:
+            old.remove_loads()
         self.finished_time = None
         self.end.reset()
         self.on_model_change(self.model)
@@ -280,6 +282,7 @@ class Simulation:
         for push in self.pushes:
             new.add_load(push)
         self.plant = new
+        old.remove_loads()
         self.model = model
 
     # -- events ---------------------------------------------------------------------------

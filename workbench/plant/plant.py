@@ -343,6 +343,14 @@ class BicyclePlant(PlantForces, PlantReadouts):
         if load in self.loads:
             self.loads.remove(load)
 
+    def remove_loads(self) -> None:
+        """Remove every load: for a plant being replaced (the workbench's Reset), so that its
+        loads are freed at once. A plant refers to itself (its transmission's gear-ratio
+        reader), so it is freed by the cyclic garbage collector; its loads freed with it
+        there left about 0.5 MB of the process's memory unreturned a time-trial plant
+        (measured, cause in the native allocators not found), freed here none."""
+        self.loads.clear()
+
     # ------------------------------------------------------------------ stepping
     def _diverge(self, reason: str) -> None:
         self.status = "diverged"
