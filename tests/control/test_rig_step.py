@@ -141,3 +141,38 @@ def test_fused_step_ends_a_fall_as_the_loads_do() -> None:
     assert fused.status == loads.status == "fallen"
     assert fused.reason == loads.reason
     assert fused.plant.time == loads.plant.time and _state(fused) == _state(loads)
+
+
+def test_fused_step_rides_the_crank_transmission_as_the_loads_do() -> None:
+    """The browser's time trial (``library.time_trial``) on road59, whose crank drives the
+    rear hub through the transmission's constraint row (the fast stepper's KKT solve, the
+    crank torque P / omega on the crank): the fused step is now picked and rides the same
+    400 steps as the loads to the bit (the follower's nodes designed as each ride meets
+    them), the rows and energy account equal."""
+    from workbench.model.files import load_model
+    from workbench.scenario.library import time_trial
+
+    model = load_model("road59")
+    scenario = time_trial(model, _road("bends"), speed=9.0, power=200.0, cda=0.32,
+                          wind=Wind.constant(3.0, 60.0))
+    scenario = dataclasses.replace(scenario, duration=STEPS * COURSE_DT, finish_m=None,
+                                   sample_interval=0.05)
+    fused, loads = Simulation(scenario), Simulation(scenario, fused_step=False)
+    assert fused.plant.transmission is not None and fused.plant.integrator.m == 1
+    assert fused.fused is not None and fused.fused.applies() and loads.fused is None
+    fused.sample()
+    loads.sample()
+    for _ in range(20):
+        fused.step(1)
+        loads.step(1)
+        assert _state(fused) == _state(loads)
+    while fused.running:
+        fused.advance()
+        loads.advance()
+        assert _state(fused) == _state(loads)
+    assert loads.status == fused.status == "finished"
+    ours, theirs = fused.result(), loads.result()
+    pd.testing.assert_frame_equal(ours.frame, theirs.frame, check_exact=True)
+    assert dataclasses.asdict(ours.energy) == dataclasses.asdict(theirs.energy)
+    assert fused.rig.power.last_power == loads.rig.power.last_power
+    assert abs(ours.frame["roll"]).max() > 0.2

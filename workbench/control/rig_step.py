@@ -103,7 +103,8 @@ class FusedRigStep:
                   follower: Any, braking: Any = None, meter: Any) -> FusedRigStep | None:
         """The fused step of these loads on ``plant``, or None where ``rig_kernel`` does not
         cover them (module docstring): a flat road or a course's, a tyre plant stepped by
-        the fast stepper with no constraints or springs and compiled poses, exactly these
+        the fast stepper with no springs, no constraint but the crank's transmission
+        (``BicyclePlant.step_driven``) and compiled poses, exactly these
         kinds (``braking`` a ``CornerBraking`` of the follower's track and this power, or
         None), the drag on a body whose node moves neither wheel's spin."""
         integrator = getattr(plant, "integrator", None)
@@ -116,7 +117,8 @@ class FusedRigStep:
                 and (braking is None or (type(braking) is CornerBraking
                                          and braking.track is follower.track
                                          and braking.power is power))
-                and getattr(integrator, "name", None) == "fast" and integrator.m == 0
+                and getattr(integrator, "name", None) == "fast"
+                and all(c is plant.transmission for c in getattr(plant, "constraints", [0]))
                 and not getattr(plant, "springs", True) and follower.tyre_load is tyres):
             return None
         node = plant.built.body_node.get(aero.carrier(plant))

@@ -420,7 +420,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
     def step_driven(self, n: int, drive: Drive) -> None:
         """``step(n)`` with the generalised forces of every step from ``drive`` instead of
         the loads (a run loop's fused step of loads it knows: ``control.rig_step``), for a
-        tyre plant with neither constraints nor springs: before each step
+        tyre plant without springs whose one constraint, if any, is the crank's transmission
+        (stepped by the fast stepper's own solve, as ``step`` does): before each step
         ``drive(q, q', tau, joint_power, check)`` adds them to the pending ``tau`` and
         returns True, or returns False (with ``check``) when the state needs the status
         check (the plant's own ``_check_status`` then rules); after the last step
@@ -430,6 +431,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
         crank_body = self.built.has_crank
         skel, dt, tau = self.skeleton, self.dt, self._tau
         hub = self.dof["rear_hub"]
+        integrator = self.integrator
+        constrained = integrator.m != 0
         self._wrenches.flush()
         check = False
         crank_rate = 0.0
@@ -445,14 +448,23 @@ class BicyclePlant(PlantForces, PlantReadouts):
                         return
                     drive(q, qd, tau, self._joint_power, False)
                 crank_rate = 0.0 if crank_body else float(qd[hub]) / self.gear_ratio
-                skel.setForces(tau)
-                skel.computeForwardDynamics()
-                skel.integrateVelocities(dt)
-                skel.integratePositions(dt)
+                if constrained:  # the transmission's row: the stepper's own solve
+                    try:
+                        integrator.step(self.time)
+                    except np.linalg.LinAlgError as error:
+                        self._diverge(f"singular constraint system at t = {self.time:.4f} s "
+                                      f"({error})")
+                else:
+                    skel.setForces(tau)
+                    skel.computeForwardDynamics()
+                    skel.integrateVelocities(dt)
+                    skel.integratePositions(dt)
                 tau.fill(0.0)
                 self._joint_power = 0.0
                 self.time += dt
                 self._version += 1
+                if self.status != "running":
+                    return
                 check = True
             if not check:
                 return
