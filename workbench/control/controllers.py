@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Callable
 
 import numpy as np
@@ -101,9 +102,16 @@ class BalanceController:
         self.parameters = parameters
         self.matrices = linear_matrices(parameters)
         self.speeds = np.asarray(speeds, dtype=float)
-        self.gain_table = np.array([lqr_gains(self.matrices, v, weights) for v in self.speeds])
+        self.weights = weights
         self.roll_reference = 0.0
         self.last_torque = 0.0
+
+    @cached_property
+    def gain_table(self) -> NDArray[np.float64]:
+        """K (4,) at each design speed (rows), designed on first use: a turn follower
+        that only keeps ``roll_reference`` and ``last_torque`` here never pays for the 51
+        Riccati solves (0.85 s)."""
+        return np.array([lqr_gains(self.matrices, v, self.weights) for v in self.speeds])
 
     def gains(self, speed: float) -> NDArray[np.float64]:
         """K(v) (4,), interpolated linearly between the design speeds, held beyond them."""

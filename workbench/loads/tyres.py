@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -152,7 +153,7 @@ class TyreContactLoad:
         for contact in plant.wheel_contacts():
             p = self.parameters[contact.wheel]
             inputs = self._inputs(plant, contact)
-            steady = tyre_forces(p.with_changes(relaxation_length=0.0), TyreState(),
+            steady = tyre_forces(replace(p, relaxation_length=0.0), TyreState(),
                                  dt=0.0, static_load=static_load[contact.wheel], **inputs)
             rate = (abs(inputs["v_forward"]) / p.relaxation_length
                     if p.relaxation_length > 0 else math.inf)
