@@ -61,20 +61,19 @@ def plant_row(plant: Any, tyres: Any, distance: float) -> dict[str, Any]:
         "roll_rate": plant.roll_rate, "steer_rate": plant.steer_rate,
         "rear_wheel_rate": plant.rear_wheel_rate, "front_wheel_rate": plant.front_wheel_rate,
         "crank_rate": plant.crank_rate, "crank_angle": plant.crank_angle}
-    rolling = tyres is None
-    forces = plant.contact_forces() if rolling else {}
-    for contact in plant.wheel_contacts():
-        wheel = contact.wheel
-        if rolling:
-            force = forces[wheel]
-            normal, lateral, longitudinal = (float(force @ contact.normal),
-                                             float(force @ contact.lateral),
-                                             float(force @ contact.forward))
-        else:
+    if tyres is None:
+        forces = plant.contact_forces()
+        wheels = {contact.wheel: (float(forces[contact.wheel] @ contact.normal),
+                                  float(forces[contact.wheel] @ contact.lateral),
+                                  float(forces[contact.wheel] @ contact.forward))
+                  for contact in plant.wheel_contacts()}
+    else:  # the tyre load's forces of the last step (no contact geometry needed)
+        wheels = {}
+        for wheel in WHEELS:
             tyre = tyres.forces.get(wheel)
-            normal, lateral, longitudinal = (
-                (tyre.vertical_force, tyre.lateral_force, tyre.longitudinal_force) if tyre
-                else (math.nan, math.nan, math.nan))
+            wheels[wheel] = ((tyre.vertical_force, tyre.lateral_force, tyre.longitudinal_force)
+                             if tyre else (math.nan, math.nan, math.nan))
+    for wheel, (normal, lateral, longitudinal) in wheels.items():
         row[f"{wheel}_normal_force"] = normal
         row[f"{wheel}_lateral_force"] = lateral
         row[f"{wheel}_longitudinal_force"] = longitudinal
@@ -91,8 +90,8 @@ def tyre_row(plant: Any, tyres: Any) -> dict[str, float]:
         for part in TYRE_PARTS[:5]:
             row[f"{wheel}_{part}"] = getattr(forces, part) if forces else math.nan
         row[f"{wheel}_lateral_slip_velocity"] = tyres.lateral_slip_velocity[wheel]
-    for contact in plant.wheel_contacts():
-        forward = np.asarray(contact.forward, dtype=float)
+    for contact in plant.wheel_contact_values():  # floats: no per-sample arrays
+        forward = contact.forward
         row[f"{contact.wheel}_heading"] = math.atan2(forward[1], forward[0])
     return row
 
