@@ -5,10 +5,8 @@ The plant is assembled from its parts:
 - ``skeleton``: the DART skeleton of the model (``build_skeleton``);
 - ``constraints``: the rolling contacts and the transmission (``constraints.py``) and the
   jointed rider's loop closures (``rider_loops.py``), one interface iterated by both steppers;
-  ``contact="tyre"`` has no rolling contacts (the ground forces come from loads, the tyre model,
-  through ``wheel_contacts()`` and ``apply_body_force``). Route 3 of ``shared/notes/dartpy.md``
-  (DART's own contact with FCL ellipsoid wheels) was not taken: it needs a collision mesh for
-  every road, it lets the wheels slip, and it gives no exact linearisation;
+  ``contact="tyre"`` has none (the tyre model's loads give the ground forces). DART's own
+  contact (route 3, ``shared/notes/dartpy.md``) needs a mesh per road and lets wheels slip;
 - ``dynamics.py``: the acceleration-level constraint system (route 1) with M, h and the rows;
 - ``steppers.py``: ``FastStepper`` (semi-implicit Euler, velocity-level constraints, the live
   workbench) and ``AccurateStepper`` (DOP853, validation runs);
@@ -18,9 +16,9 @@ The plant is assembled from its parts:
 Loads are objects with ``apply(plant) -> None``, called before every step in the order of
 their ``phase`` ("forces", then "contact", then "meters"; within a phase the order added). A
 load reads the plant's public state and adds forces through ``apply_body_force``,
-``apply_body_wrench``, ``apply_joint_torque`` and ``apply_generalized_force`` (``forces.py``); they act for the coming step only (held
-constant over it). The state changes only through ``reset``, ``set_state``,
-``set_configuration`` and ``step`` (poses and contacts are cached per step on that basis).
+``apply_body_wrench``, ``apply_joint_torque`` and ``apply_generalized_force`` (``forces.py``)
+for the coming step only (held constant over it). The state changes only through ``reset``,
+``set_state``, ``set_configuration`` and ``step`` (poses and contacts are cached per step).
 """
 
 from __future__ import annotations
@@ -49,13 +47,8 @@ from .quiet import silenced_stderr
 from .readouts import PlantReadouts
 from .rider_loops import RiderConstraints, RiderLoops
 from .road_surface import FlatRoad, RoadSurface
-from .rotations import (
-    euler_rate_matrix,
-    rotation_vector_sin_roll,
-    rotation_vector_rate,
-    rotation_yaw_roll_pitch,
-    yaw_roll_pitch,
-)
+from .rotations import (euler_rate_matrix, rotation_vector_rate, rotation_vector_sin_roll,
+                        rotation_yaw_roll_pitch, yaw_roll_pitch)
 from .skeleton import PlantSkeleton, build_skeleton
 from .state import PlantState
 from .steppers import STEPPER_CLASSES, AccurateStepper, FastStepper
@@ -344,11 +337,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
             self.loads.remove(load)
 
     def remove_loads(self) -> None:
-        """Remove every load: for a plant being replaced (the workbench's Reset), so that its
-        loads are freed at once. A plant refers to itself (its transmission's gear-ratio
-        reader), so it is freed by the cyclic garbage collector; its loads freed with it
-        there left about 0.5 MB of the process's memory unreturned a time-trial plant
-        (measured, cause in the native allocators not found), freed here none."""
+        """Remove every load, freed at once for a plant being replaced (freed with the
+        self-referring plant by the cyclic collector they left ~0.6 MB a time-trial Reset)."""
         self.loads.clear()
 
     # ------------------------------------------------------------------ stepping
