@@ -48,26 +48,41 @@ def test_a_stopped_worker_ends_at_once_and_cancels_its_queued_sweep():
     assert results == []
 
 
-def test_a_newer_request_replaces_the_one_waited_for():
+def test_a_newer_request_cancels_a_queued_sweep_and_a_running_one_is_delivered():
+    """A sweep still queued when the slider moves on is cancelled (only the newest runs); one
+    already running is delivered, then the newest: requests faster than a sweep never starve
+    the plot (a user scenario's sweep never arrived when every newer request gave the
+    running one up)."""
     slow = SlowPool()
+    blocker = slow.pool.submit(slow.job, "another tab's sweep")
     results: list[tuple[object, object]] = []
     done = threading.Event()
 
     def on_result(model, result):
         results.append((model, result))
-        done.set()
+        if model == "trail 0.07":
+            done.set()
 
     worker = EigenWorker(on_result, compute=slow.compute)
     worker.submit("trail 0.05")
-    time.sleep(0.3)  # running in the pool
-    worker.submit("trail 0.06")  # the slider moved on
+    time.sleep(0.3)  # queued behind the other tab's sweep
+    worker.submit("trail 0.06")  # the slider moved on: the queued 0.05 is cancelled
+    time.sleep(0.3)
+    slow.release.set()  # the other tab's sweep ends; 0.06 runs at once (release stays set)
+    blocker.result(2.0)
+    slow.release.clear()
+    deadline = time.monotonic() + 2.0
+    while "trail 0.06" not in slow.started and time.monotonic() < deadline:
+        time.sleep(0.01)
+    worker.submit("trail 0.07")  # while 0.06 runs: it is delivered, then 0.07
     time.sleep(0.3)
     slow.release.set()
     assert done.wait(5.0)
-    time.sleep(0.2)
     worker.stop()
     slow.pool.shutdown(wait=True)
-    assert results == [("trail 0.06", "result of trail 0.06")]  # the older one dropped
+    assert "trail 0.05" not in slow.started
+    assert results == [("trail 0.06", "result of trail 0.06"),
+                       ("trail 0.07", "result of trail 0.07")]
 
 
 def test_a_plain_compute_is_delivered_as_before():

@@ -7,8 +7,8 @@ message) on the worker thread.
 
 A compute that runs elsewhere (the tyre sweep, in a shared worker process) returns a
 ``concurrent.futures.Future``; the worker waits for it in short slices and gives it up (cancels
-it if it has not started) when the worker stops or a newer request arrives, so a closed tab's
-worker ends at once instead of waiting behind every tab's queued sweeps.
+it if it has not started) when the worker stops, and cancels a queued one a newer request
+replaces, so a closed tab's worker ends at once instead of waiting behind every tab's sweeps.
 """
 
 from __future__ import annotations
@@ -77,16 +77,20 @@ class EigenWorker:
         return self._thread.is_alive()
 
     def _wait_for(self, future: concurrent.futures.Future[Any]) -> Any:
-        """``future``'s result, or ``SUPERSEDED`` (the future cancelled if it has not
-        started) once the worker is stopped or a newer request is waiting."""
+        """``future``'s result, or ``SUPERSEDED``: at once when the worker is stopped (the
+        future cancelled if it has not started), or when a newer request is waiting and the
+        future had not started (cancelled). A running one is waited for and delivered, so
+        requests coming faster than a sweep takes never starve the plot of results."""
         while True:
             try:
                 return future.result(timeout=WAIT_SLICE)
             except concurrent.futures.TimeoutError:
                 with self._lock:
-                    superseded = self._stop or self._wanted is not None
-                if superseded:
+                    stopped, newer = self._stop, self._wanted is not None
+                if stopped:
                     future.cancel()
+                    return SUPERSEDED
+                if newer and future.cancel():
                     return SUPERSEDED
 
     def _run(self) -> None:
