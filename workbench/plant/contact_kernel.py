@@ -31,6 +31,36 @@ WIDTH = 24
 
 
 @njit(cache=True)
+def fill_contact_row(row: NDArray[np.float64], px: float, py: float, pz: float, nx: float,
+                     ny: float, nz: float, ax: float, ay: float, az: float, ox: float,
+                     oy: float, oz: float, vx: float, vy: float, vz: float, cx: float,
+                     cy: float, cz: float, height: float) -> None:
+    """One wheel's contact row from its contact point p, road normal n, wheel axis a, the
+    wheel's angular velocity o and centre velocity v, centre c and the road height under p:
+    point, normal, forward f = (a x n)/|a x n|, lateral n x f, contact-point velocity
+    v + o x (p - c), spin o . a, camber asin(a . n), penetration (h - p_z) n_z, o and c
+    (the flat-road and course-road kernels share it)."""
+    dx, dy, dz = px - cx, py - cy, pz - cz
+    fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
+    norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+    fx, fy, fz = fx / norm, fy / norm, fz / norm
+    row[0], row[1], row[2] = px, py, pz
+    row[3], row[4], row[5] = nx, ny, nz
+    row[6], row[7], row[8] = fx, fy, fz
+    row[9], row[10], row[11] = ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx
+    row[12] = vx + oy * dz - oz * dy
+    row[13] = vy + oz * dx - ox * dz
+    row[14] = vz + ox * dy - oy * dx
+    row[15] = ox * ax + oy * ay + oz * az
+    sine = ax * nx + ay * ny + az * nz
+    sine = sine if sine < 1.0 else 1.0
+    row[16] = math.asin(sine if sine > -1.0 else -1.0)
+    row[17] = (height - pz) * nz
+    row[18], row[19], row[20] = ox, oy, oz
+    row[21], row[22], row[23] = cx, cy, cz
+
+
+@njit(cache=True)
 def flat_contact(pose: NDArray[np.float64], jacobian: NDArray[np.float64],
                   dofs: NDArray[np.int64], velocities: NDArray[np.float64], radius: float,
                   elevation: float, row: NDArray[np.float64]) -> None:
@@ -52,24 +82,8 @@ def flat_contact(pose: NDArray[np.float64], jacobian: NDArray[np.float64],
         vx += jacobian[3, c] * rate
         vy += jacobian[4, c] * rate
         vz += jacobian[5, c] * rate
-    dx, dy, dz = px - cx, py - cy, pz - cz
-    fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
-    norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-    fx, fy, fz = fx / norm, fy / norm, fz / norm
-    row[0], row[1], row[2] = px, py, pz
-    row[3], row[4], row[5] = nx, ny, nz
-    row[6], row[7], row[8] = fx, fy, fz
-    row[9], row[10], row[11] = ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx
-    row[12] = vx + oy * dz - oz * dy
-    row[13] = vy + oz * dx - ox * dz
-    row[14] = vz + ox * dy - oy * dx
-    row[15] = ox * ax + oy * ay + oz * az
-    sine = ax * nx + ay * ny + az * nz
-    sine = sine if sine < 1.0 else 1.0
-    row[16] = math.asin(sine if sine > -1.0 else -1.0)
-    row[17] = (elevation - pz) * nz
-    row[18], row[19], row[20] = ox, oy, oz
-    row[21], row[22], row[23] = cx, cy, cz
+    fill_contact_row(row, px, py, pz, nx, ny, nz, ax, ay, az, ox, oy, oz, vx, vy, vz,
+                     cx, cy, cz, elevation)
 
 
 @njit(cache=True)

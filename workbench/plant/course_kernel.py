@@ -24,6 +24,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from .contact import CONTACT_ITERATIONS
+from .contact_kernel import fill_contact_row
 
 LAST = 0
 """The entry of the ``state`` array holding the window search's start."""
@@ -125,21 +126,5 @@ def course_contact(pose: NDArray[np.float64], twist: NDArray[np.float64], radius
         if _ < CONTACT_ITERATIONS:
             nx, ny, nz = _normal_at(px, py, road, state)
     ox, oy, oz, vx, vy, vz = twist[0], twist[1], twist[2], twist[3], twist[4], twist[5]
-    dx, dy, dz = px - cx, py - cy, pz - cz
-    fx, fy, fz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
-    norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-    fx, fy, fz = fx / norm, fy / norm, fz / norm
-    row[0], row[1], row[2] = px, py, pz
-    row[3], row[4], row[5] = nx, ny, nz
-    row[6], row[7], row[8] = fx, fy, fz
-    row[9], row[10], row[11] = ny * fz - nz * fy, nz * fx - nx * fz, nx * fy - ny * fx
-    row[12] = vx + oy * dz - oz * dy
-    row[13] = vy + oz * dx - ox * dz
-    row[14] = vz + ox * dy - oy * dx
-    row[15] = ox * ax + oy * ay + oz * az
-    sine = ax * nx + ay * ny + az * nz
-    sine = sine if sine < 1.0 else 1.0
-    row[16] = math.asin(sine if sine > -1.0 else -1.0)
-    row[17] = (course_height(px, py, road, state) - pz) * nz
-    row[18], row[19], row[20] = ox, oy, oz
-    row[21], row[22], row[23] = cx, cy, cz
+    fill_contact_row(row, px, py, pz, nx, ny, nz, ax, ay, az, ox, oy, oz, vx, vy, vz,
+                     cx, cy, cz, course_height(px, py, road, state))
