@@ -125,14 +125,7 @@ def _interp_floats(xp: NDArray[np.float64], fp: NDArray[np.float64], x: float) -
         return fp[0]
     if math.isnan(x):
         return x
-    lo, hi = 0, n
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if x < xp[mid]:
-            hi = mid
-        else:
-            lo = mid + 1
-    j = lo - 1
+    j = _node_below(xp, x)  # x > xp[0] here, so bisect_right - 1 itself
     if x == xp[j]:
         return fp[j]
     slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
