@@ -52,6 +52,27 @@ def _state(sim: Simulation) -> list[float]:
     return skeleton.getPositions().tolist() + skeleton.getVelocities().tolist()
 
 
+def _ride_side_by_side(fused: Simulation, loads: Simulation, *, single_steps: int):
+    """Ride both to the end (``single_steps`` steps of one, then the run loop's), asserting
+    every step's state equal to the bit, both finished, their rows and energy account
+    equal; the two results."""
+    fused.sample()
+    loads.sample()
+    for _ in range(single_steps):
+        fused.step(1)
+        loads.step(1)
+        assert _state(fused) == _state(loads)
+    while fused.running:
+        fused.advance()
+        loads.advance()
+        assert _state(fused) == _state(loads)
+    assert loads.status == fused.status == "finished"
+    ours, theirs = fused.result(), loads.result()
+    pd.testing.assert_frame_equal(ours.frame, theirs.frame, check_exact=True)
+    assert dataclasses.asdict(ours.energy) == dataclasses.asdict(theirs.energy)
+    return ours, theirs
+
+
 @pytest.mark.parametrize("road, wind", [
     ("bends", Wind.constant()), ("bends", Wind.constant(4.0, 200.0)),
     ("straight", Wind.constant()), ("straight", Wind.constant(4.0, 200.0)),
@@ -65,20 +86,7 @@ def test_fused_step_rides_the_per_load_ride(road: str, wind: Wind) -> None:
     wheels) braking for its first bend."""
     fused, loads = _rides(road, wind)
     assert fused.fused is not None and fused.fused.applies() and loads.fused is None
-    fused.sample()
-    loads.sample()
-    for _ in range(40):
-        fused.step(1)
-        loads.step(1)
-        assert _state(fused) == _state(loads)
-    while fused.running:
-        fused.advance()
-        loads.advance()
-        assert _state(fused) == _state(loads)
-    assert loads.status == fused.status == "finished"
-    ours, theirs = fused.result(), loads.result()
-    pd.testing.assert_frame_equal(ours.frame, theirs.frame, check_exact=True)
-    assert dataclasses.asdict(ours.energy) == dataclasses.asdict(theirs.energy)
+    ours, theirs = _ride_side_by_side(fused, loads, single_steps=40)
     a, b = fused.rig, loads.rig
     assert a.tyres.forces == b.tyres.forces and a.tyres.power == b.tyres.power
     assert a.tyres.states == b.tyres.states
@@ -160,19 +168,6 @@ def test_fused_step_rides_the_crank_transmission_as_the_loads_do() -> None:
     fused, loads = Simulation(scenario), Simulation(scenario, fused_step=False)
     assert fused.plant.transmission is not None and fused.plant.integrator.m == 1
     assert fused.fused is not None and fused.fused.applies() and loads.fused is None
-    fused.sample()
-    loads.sample()
-    for _ in range(20):
-        fused.step(1)
-        loads.step(1)
-        assert _state(fused) == _state(loads)
-    while fused.running:
-        fused.advance()
-        loads.advance()
-        assert _state(fused) == _state(loads)
-    assert loads.status == fused.status == "finished"
-    ours, theirs = fused.result(), loads.result()
-    pd.testing.assert_frame_equal(ours.frame, theirs.frame, check_exact=True)
-    assert dataclasses.asdict(ours.energy) == dataclasses.asdict(theirs.energy)
+    ours, theirs = _ride_side_by_side(fused, loads, single_steps=20)
     assert fused.rig.power.last_power == loads.rig.power.last_power
     assert abs(ours.frame["roll"]).max() > 0.2
