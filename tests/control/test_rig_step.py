@@ -95,15 +95,17 @@ def test_fused_step_rides_the_per_load_ride(road: str, wind: Wind) -> None:
     assert a.follower.integral == b.follower.integral and a.follower.last == b.follower.last
     assert a.balance.last_torque == b.balance.last_torque
     assert a.gears.gear == b.gears.gear
+    assert a.gears.shifter.events == b.gears.shifter.events  # the kernel's shifts
     assert a.aero.distance == pytest.approx(b.aero.distance, rel=1e-13)
     assert a.power.distance == pytest.approx(b.power.distance, rel=1e-13)
-    # The comparison saw the follower lean into the bends, and the brakes at work.
+    # The comparison saw the follower lean into the bends, the brakes at work and a shift.
     if road == "bends":
         assert abs(ours.frame["roll"]).max() > 0.2
     if road == "loop":
         assert isinstance(fused.plant.road, CourseRoad)
         assert a.extra[0].braking_force == b.extra[0].braking_force > 0.0
         assert a.extra[0].speed_limit == b.extra[0].speed_limit
+        assert a.gears.shifter.events  # braking, it shifted down (in the kernel)
         assert fused.plant.road.last_segment == loads.plant.road.last_segment
 
 

@@ -36,8 +36,12 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Mapping
 
+import numpy as np
+from numpy.typing import NDArray
+
 from ..core.checks import check_finite
 from ..core.errors import ModelError
+from . import gear_kernel as g
 
 RPM = 2.0 * math.pi / 60.0
 """rad/s per rpm."""
@@ -228,6 +232,32 @@ class AutomaticShifter:
         self._last_shift = time
         return True
 
+    def pack(self, buffer: NDArray[np.float64]) -> None:
+        """The shifter's policy, gear table and state into ``buffer`` (the layout of
+        ``gear_kernel``: ``INDEX`` to ``COUNT``, the ratios from ``RATIOS`` on)."""
+        previous = self._previous
+        low, high = self.band_rpm
+        buffer[g.INDEX:g.COUNT + 1] = (
+            self.gear_index, self.cadence_rate, self._last_shift, previous is not None,
+            *(previous or (0.0, 0.0)), self.settle_s, self.lead_s, self.rate_tau_s, low,
+            high, len(self.gears))
+        buffer[g.RATIOS:] = [gear.ratio for gear in self.gears]
+
+    def unpack(self, buffer: NDArray[np.float64]) -> None:
+        """The state ``gear_kernel.shift_for`` left in ``buffer`` (gear, filtered rate,
+        last shift, the rate filter's last sample) back into the shifter; a shift of its
+        last update recorded in ``events`` as ``update`` records it."""
+        values = buffer.tolist()
+        if values[g.SHIFTED] != 0.0:
+            self.events.append(ShiftEvent(
+                time=values[g.LAST_SHIFT], from_gear=self.gears[int(values[g.FROM_INDEX])],
+                to_gear=self.gears[int(values[g.INDEX])], cadence_rpm=values[g.CADENCE]))
+        self.gear_index = int(values[g.INDEX])
+        self.cadence_rate = values[g.RATE]
+        self._last_shift = values[g.LAST_SHIFT]
+        self._previous = ((values[g.PREVIOUS_TIME], values[g.PREVIOUS_WHEEL])
+                          if values[g.HAS_PREVIOUS] != 0.0 else None)
+
 
 class GearShifting:
     """The rider's gear changes as a plant load: an ``AutomaticShifter`` (53/39 x 11-28,
@@ -267,3 +297,28 @@ class GearShifting:
         if self.shifter.update(self.time, self.cadence_rpm):
             plant.set_gear_ratio(self.shifter.ratio)
         self.time += float(plant.dt)
+
+    @property
+    def started(self) -> bool:
+        """Whether the first ``shift_for`` has put the starting gear."""
+        return self._started
+
+    def kernel_state(self, plant: Any) -> NDArray[np.float64]:
+        """A started shifter's clock, cadence, policy, gear table and state as the buffer
+        of ``gear_kernel.shift_for`` (module docstring there), stepping ``plant``."""
+        shifter = self.shifter
+        buffer = np.zeros(g.RATIOS + len(shifter.gears))
+        buffer[g.TIME], buffer[g.DT], buffer[g.CADENCE] = (self.time, float(plant.dt),
+                                                           self.cadence_rpm)
+        shifter.pack(buffer)
+        return buffer
+
+    def set_kernel_state(self, plant: Any, buffer: NDArray[np.float64]) -> None:
+        """After ``gear_kernel.shift_for`` on ``buffer``: its clock, cadence and state
+        back (``AutomaticShifter.unpack``), and on a shift the plant's new gear ratio, as
+        ``shift_for`` sets it."""
+        self.time, self.cadence_rpm = float(buffer[g.TIME]), float(buffer[g.CADENCE])
+        self.shifter.unpack(buffer)
+        if buffer[g.SHIFTED] != 0.0:
+            plant.set_gear_ratio(self.shifter.ratio)
+            buffer[g.SHIFTED] = 0.0

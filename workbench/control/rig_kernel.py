@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from ..components.gear_kernel import COUNT, INDEX, RATIOS, shift_for
 from ..loads.tyre_kernel import (
     COUPLE_POWER,
     ROLLING_POWER,
@@ -86,9 +87,10 @@ S_AERO_FORCE (3), S_ENERGY (7: ``EnergyAccount``'s work_in, control_work, aero_w
 tyre_work, rolling_work, slip_work, vertical_work), S_POINT (4: the track point's distance,
 lateral offset, heading, curvature), S_WIND (3), S_ROAD_SEGMENT (the course road's search
 start), S_COASTING (1.0 while braking: no drive); SCALARS entries in all."""
-CHECK, GIVEN, CHECK_ONLY = 1, 2, 4
+CHECK, GIVEN, CHECK_ONLY, GEARS = 1, 2, 4, 8
 """Flags of ``rig_step``: check the state first; use the weights of ``blend`` row 2
-instead of the held bracket's; only check (no step)."""
+instead of the held bracket's; only check (no step); feed the gears first
+(``gear_kernel.shift_for``, once a step)."""
 OK, BAD_STATE, NEED_BLEND, NOT_FINITE = 0, 1, 2, 3
 """Returns of ``rig_step``."""
 BRACKET = 18
@@ -270,12 +272,18 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
              work: NDArray[np.float64], layout: NDArray[np.int64],
              stack: NDArray[np.float64], blend: NDArray[np.float64],
              bracket: NDArray[np.int64], joint_power: float, gear_ratio: float,
-             flags: int) -> int:
+             gears: NDArray[np.float64], flags: int) -> int:
     """One step's forces of the road rig into ``tau`` (module docstring); returns ``OK``,
     ``BAD_STATE``, ``NEED_BLEND`` (speed and curvature in the scalars) or ``NOT_FINITE``.
-    ``blend`` rows: the designs' constants, trim rolls, and (``GIVEN``) weights."""
+    ``blend`` rows: the designs' constants, trim rolls, and (``GIVEN``) weights. With
+    gears (``gears``, the buffer of ``gear_kernel``; ``COUNT`` 0 without) the ratio is the
+    gear's, not ``gear_ratio``."""
     constants = _view1(fdata, layout, F_CONSTANTS)
     indices = _view1(idata, layout, I_INDICES)
+    if flags & GEARS:
+        shift_for(gears, qd[indices[REAR_HUB]])
+    if gears[COUNT] > 0.0:
+        gear_ratio = gears[RATIOS + int(gears[INDEX])]
     poses = _view3(work, layout, W_POSES)
     jacobians = _view3(work, layout, W_JACOBIANS)
     twists = _view2(work, layout, W_TWISTS)

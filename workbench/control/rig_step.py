@@ -13,8 +13,11 @@ loop then steps load by load; ``applies`` tells whether the plant still carries 
 those loads with steady wind and power.
 
 The physics is the per-load path's, operation for operation (``rig_kernel``); the gears
-run in Python before each kernel call (``GearShifting.shift_for``), the follower's
-schedule brackets come from ``TurnFollower.blend_at`` when the ride enters a new one.
+run in the kernel (``GearShifting.shift_for`` for the first step's starting gear), the
+follower's schedule brackets come from ``TurnFollower.blend_at`` when the ride enters a new one. The
+gears shift in the kernel (``components.gear_kernel``, ``GearShifting.shift_for``'s policy on
+its state held as data) from their second step on; a shift is handed back to the shifter
+(its event, the plant's gear ratio) on the step it happens.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..components.drag import AerodynamicLoad
+from ..components import gear_kernel as g
 from ..components.drivetrain import GearShifting
 from ..components.tyre_kernel import FORCE_FIELDS
 from ..core.errors import ModelError
@@ -97,6 +101,9 @@ class FusedRigStep:
         self.steps_taken = 0
         """Steps the kernel gave forces for in the last ``step``."""
         self._fed: Any = None  # the positions the gears were last fed at
+        self.gear_state = g.no_gears()
+        """The gears' buffer for the kernel (``gear_kernel``), from the shifter at every
+        ``step`` once it has started."""
 
     @classmethod
     def for_loads(cls, plant: Any, *, tyres: Any, aero: Any, power: Any, gears: Any,
@@ -232,12 +239,18 @@ class FusedRigStep:
         if isinstance(road, CourseRoad):
             s[k.S_ROAD_SEGMENT] = road.last_segment
         s[k.S_WIND:k.S_WIND + 3] = aero.wind.vector(self.plant.time, aero.distance)
+        gears = self.gears
+        if gears is not None and gears.started:
+            self.gear_state = gears.kernel_state(self.plant)
         e = self.meter.energy
         s[k.S_ENERGY:k.S_ENERGY + 7] = (e.work_in, e.control_work, e.aero_work, e.tyre_work,
                                         e.rolling_work, e.slip_work, e.vertical_work)
 
     def _write_loads(self) -> None:
         """The work buffer's states and readouts into the loads."""
+        gears = self.gears
+        if gears is not None and self.gear_state[g.COUNT] > 0.0:
+            gears.set_kernel_state(self.plant, self.gear_state)
         views = self.data.views
         s = views[k.W_SCALARS].tolist()
         if not self.steps_taken:
@@ -284,18 +297,26 @@ class FusedRigStep:
         gears, then the kernel; False where the state needs the plant's status check."""
         data = self.data
         plant = self.plant
+        gear_state = self.gear_state
         if check is None:
             return k.rig_step(q, qd, tau, data.fdata, data.idata, data.work, data.layout,
-                              self.stack, self.blend, self.bracket, 0.0, 1.0,
+                              self.stack, self.blend, self.bracket, 0.0, 1.0, gear_state,
                               k.CHECK_ONLY) == k.OK
-        if self.gears is not None and q is not self._fed:
-            self.gears.shift_for(plant, float(qd[self._hub]))
-            self._fed = q
         flags = k.CHECK if check else 0
+        gears = self.gears
+        if gears is not None and q is not self._fed:
+            self._fed = q
+            if gears.started:
+                flags |= k.GEARS
+            else:  # the starting gear (``select_for_wheel_rate``) in Python
+                gears.shift_for(plant, float(qd[self._hub]))
+                gear_state = self.gear_state = gears.kernel_state(plant)
         for attempt in range(3):
             code = k.rig_step(q, qd, tau, data.fdata, data.idata, data.work, data.layout,
                               self.stack, self.blend, self.bracket, joint_power,
-                              plant.gear_ratio, flags)
+                              plant.gear_ratio, gear_state, flags)
+            if flags & k.GEARS and gear_state[g.SHIFTED] != 0.0:
+                gears.set_kernel_state(plant, gear_state)  # the event, the plant's ratio
             if code == k.OK:
                 self.steps_taken += 1
                 return True
@@ -306,7 +327,8 @@ class FusedRigStep:
                                  value=math.nan)
             # A new bracket: held from now on, or (not kept, or not found again by the
             # kernel) its weights given for this step.
-            flags = (self._new_blend() if attempt == 0 else k.GIVEN) | (flags & ~k.CHECK)
+            flags = (self._new_blend() if attempt == 0 else k.GIVEN) | (
+                flags & ~(k.CHECK | k.GEARS))
         raise AssertionError("unreachable: given weights always step")
 
     def _new_blend(self) -> int:
