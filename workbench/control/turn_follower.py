@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import expm, solve_continuous_are
+from threadpoolctl import ThreadpoolController
 
 from ..core.errors import ModelError
 from ..linearisation.steady_turn import SteadyTurn, TurnLinearisation
@@ -72,6 +73,11 @@ PREVIEW_HORIZON = 1.5
 PREVIEW_STEP = 0.02
 """Spacing (s) of the preview samples."""
 
+
+_BLAS = ThreadpoolController()
+"""numpy's and scipy's BLAS, held to one thread while a node is designed: its matrices
+(about 30 x 30) are too small for threads to pay, and OpenBLAS's second thread spinning
+on a shared core tripled the Riccati solve's CPU time (12 against 34 ms, the same bits)."""
 
 DESIGN_CACHE_BICYCLES = 16
 """How many bicycles (model, tyres, weights, grid) keep their designs in ``_DESIGN_CACHE``."""
@@ -195,32 +201,36 @@ class TurnFollower:
         """
         key = (i, j)
         if key not in self._designs:
-            speed = float(self.speeds[i])
-            curvature = float(np.clip(self.accelerations[j] * self.gravity / speed**2,
-                                      -MAX_DESIGN_CURVATURE, MAX_DESIGN_CURVATURE))
-            try:
-                turn = self.linearisation.trim(speed, curvature)
-                a, b = self.linearisation.linearise(turn)
-                e = self.linearisation.curvature_input(turn)
-                q, r = self._q
-                riccati = solve_continuous_are(a, b, q, np.array([[r]]))
-            except (ModelError, np.linalg.LinAlgError, ValueError):
-                self._designs[key] = None
-                return None
-            gain = (b.T @ riccati)[0] / r
-            closed = a - b @ gain[None, :]
-            transition = expm(closed.T * PREVIEW_STEP)
-            response = riccati @ e
-            preview = np.empty(self.preview_times.size)
-            for k in range(preview.size):
-                preview[k] = float(b[:, 0] @ response) / r
-                response = transition @ response
-            preview *= PREVIEW_STEP
-            preview[[0, -1]] *= 0.5
-            trim = np.concatenate([turn.state, [turn.heading_error, 0.0, 0.0]])
-            self._designs[key] = TurnDesign(gain=gain, trim=trim, torque=turn.steer_torque,
-                                            preview=preview, turn=turn)
+            with _BLAS.limit(limits=1, user_api="blas"):
+                self._designs[key] = self._design(i, j)
         return self._designs[key]
+
+    def _design(self, i: int, j: int) -> TurnDesign | None:
+        """``design`` of node (i, j), made now."""
+        speed = float(self.speeds[i])
+        curvature = float(np.clip(self.accelerations[j] * self.gravity / speed**2,
+                                  -MAX_DESIGN_CURVATURE, MAX_DESIGN_CURVATURE))
+        try:
+            turn = self.linearisation.trim(speed, curvature)
+            a, b = self.linearisation.linearise(turn)
+            e = self.linearisation.curvature_input(turn)
+            q, r = self._q
+            riccati = solve_continuous_are(a, b, q, np.array([[r]]))
+        except (ModelError, np.linalg.LinAlgError, ValueError):
+            return None
+        gain = (b.T @ riccati)[0] / r
+        closed = a - b @ gain[None, :]
+        transition = expm(closed.T * PREVIEW_STEP)
+        response = riccati @ e
+        preview = np.empty(self.preview_times.size)
+        for k in range(preview.size):
+            preview[k] = float(b[:, 0] @ response) / r
+            response = transition @ response
+        preview *= PREVIEW_STEP
+        preview[[0, -1]] *= 0.5
+        trim = np.concatenate([turn.state, [turn.heading_error, 0.0, 0.0]])
+        return TurnDesign(gain=gain, trim=trim, torque=turn.steer_torque, preview=preview,
+                          turn=turn)
 
     @staticmethod
     def _bracket(nodes: tuple[float, ...], value: float) -> tuple[int, int, float]:

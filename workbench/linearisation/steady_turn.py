@@ -48,6 +48,15 @@ SPEED_HOLD_RATE = 1.0
 """Rate (1/s) of the proportional speed hold on the rear hub torque in the linearisation."""
 DIFFERENCE_STEP = 1e-6
 NEWTON_TOLERANCE = 1e-9
+MEMO_SIZE = 256
+"""Entries a linearisation keeps of its attitude's rotation vectors and Euler rates."""
+
+
+def _cross_z(rate: float, v: list[float]) -> NDArray[np.float64]:
+    """(0, 0, r) x v as ``numpy.cross`` computes it (a1 b2 - a2 b1, ... with a = (0, 0, r)),
+    in floats: the same operations, so the same bits."""
+    return np.array([0.0 * v[2] - rate * v[1], rate * v[0] - 0.0 * v[2],
+                     0.0 * v[1] - 0.0 * v[0]])
 
 
 def rotation_matrix(rotation_vector: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -101,10 +110,19 @@ class TurnLinearisation:
         self._rear_hub = plant.dof["rear_hub"]
         self.mass = plant.total_mass
         self.rear_radius = plant.wheel_radius["rear"]
+        self._slices = self._make_slices()
+        self._rotation_vectors: dict[bytes, NDArray[np.float64]] = {}
+        """(roll, pitch) -> the rear frame's rotation vector (``full_state``): a design's
+        finite differences move the attitude in a few of their columns only."""
+        self._euler_rates: dict[bytes, NDArray[np.float64]] = {}
+        """(roll, omega) -> (yaw', roll', pitch') (``_rates``), likewise."""
 
     # ------------------------------------------------------------------ coordinates
     def slices(self) -> dict[str, slice]:
-        """Where each group of the reduced state sits."""
+        """Where each group of the reduced state sits (one dict: do not modify it)."""
+        return self._slices
+
+    def _make_slices(self) -> dict[str, slice]:
         j = len(self.position_joints)
         k = len(self.rate_joints)
         return {"attitude": slice(0, 3), "joints": slice(3, 3 + j),
@@ -119,7 +137,14 @@ class TurnLinearisation:
         q = np.zeros(self.n)
         qd = np.zeros(self.n)
         roll, pitch, height = reduced[s["attitude"]]
-        q[0:3] = Rotation.from_matrix(rotation_yaw_roll_pitch(0.0, roll, pitch)).as_rotvec()
+        key = reduced[0:2].tobytes()  # the bits: -0.0 is not 0.0 here
+        vector = self._rotation_vectors.get(key)
+        if vector is None:
+            if len(self._rotation_vectors) > MEMO_SIZE:
+                self._rotation_vectors.clear()
+            vector = self._rotation_vectors[key] = Rotation.from_matrix(
+                rotation_yaw_roll_pitch(0.0, roll, pitch)).as_rotvec()
+        q[0:3] = vector
         q[5] = height
         for name, value in zip(self.position_joints, reduced[s["joints"]]):
             q[plant.dof[name]] = value
@@ -196,14 +221,19 @@ class TurnLinearisation:
         roll = float(reduced[0])
         omega = reduced[s["omega"]]
         velocity = reduced[s["velocity"]]
-        euler = np.linalg.solve(euler_rate_matrix(0.0, roll), omega)
+        key = reduced[0:1].tobytes() + omega.tobytes()
+        euler = self._euler_rates.get(key)
+        if euler is None:
+            if len(self._euler_rates) > MEMO_SIZE:
+                self._euler_rates.clear()
+            euler = self._euler_rates[key] = np.linalg.solve(euler_rate_matrix(0.0, roll),
+                                                             omega)
         yaw_rate = float(euler[0])
-        turning = np.array([0.0, 0.0, yaw_rate])
         rate = np.concatenate([
             np.array([euler[1], euler[2], velocity[2]]),
             np.array([x[n + plant.dof[name]] for name in self.position_joints]),
-            qdd[0:3] - np.cross(turning, omega),
-            qdd[3:6] - np.cross(turning, velocity),
+            qdd[0:3] - _cross_z(yaw_rate, omega.tolist()),
+            qdd[3:6] - _cross_z(yaw_rate, velocity.tolist()),
             np.array([qdd[plant.dof[name]] for name in self.rate_joints]),
             derivative[2 * n:]])
         contact_velocity = plant.rolling.contact_point_velocity("rear")

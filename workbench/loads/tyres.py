@@ -84,6 +84,9 @@ class TyreContactLoad:
         self.static_lateral_load = static_lateral_load
         self._static_load: dict[str, float | None] = {}
         self._arrays: tuple[Any, ...] | None = None
+        self._steady: dict[str, tuple[TyreParameters, TyreParameters]] = {}
+        """Per wheel: (its parameters, the same without relaxation) for
+        ``steady_lag_targets``, made once per parameters."""
 
     def static_loads(self, plant: Any) -> dict[str, float | None]:
         """{"rear": N, "front": N}: the static wheel loads from the benchmark's mass
@@ -153,7 +156,10 @@ class TyreContactLoad:
         for contact in plant.wheel_contacts():
             p = self.parameters[contact.wheel]
             inputs = self._inputs(plant, contact)
-            steady = tyre_forces(replace(p, relaxation_length=0.0), TyreState(),
+            kept = self._steady.get(contact.wheel)
+            if kept is None or kept[0] is not p:
+                kept = self._steady[contact.wheel] = (p, replace(p, relaxation_length=0.0))
+            steady = tyre_forces(kept[1], TyreState(),
                                  dt=0.0, static_load=static_load[contact.wheel], **inputs)
             rate = (abs(inputs["v_forward"]) / p.relaxation_length
                     if p.relaxation_length > 0 else math.inf)
