@@ -173,7 +173,7 @@ class FusedRigStep:
             k.F_TRACK_DISTANCE: track.distance, k.F_TRACK_HEADING: track.heading,
             k.F_TRACK_CURVATURE: track.curvature, k.F_SPEED_NODES: follower.speeds,
             k.F_ACCELERATION_NODES: follower.accelerations,
-            k.F_ROAD: road_array(road) if course else np.zeros((8, 1)),
+            k.F_ROAD: road_array(road) if course else np.zeros((11, 1)),
             k.F_CONSTANTS: np.array([
                 plant.dt, math.nan if course else road.elevation, self.aero.rho,
                 self.aero.cda, self.aero.cop_height, self.power.min_rate,
