@@ -173,3 +173,26 @@ def test_fused_step_rides_the_crank_transmission_as_the_loads_do() -> None:
     ours, theirs = _ride_side_by_side(fused, loads, single_steps=20)
     assert fused.rig.power.last_power == loads.rig.power.last_power
     assert abs(ours.frame["roll"]).max() > 0.2
+
+
+def _readouts(sim: Simulation) -> list:
+    plant = sim.plant
+    contacts = [(c.point, c.forward, c.contact_velocity, c.penetration)
+                for c in plant.wheel_contact_values()]
+    return [plant.position.tolist(), plant.yaw, plant.roll, plant.pitch, plant.speed,
+            plant.roll_rate, plant.kinetic_energy(), plant.potential_energy(), contacts,
+            plant.point_velocity("rear_frame", plant.position)]
+
+
+def test_the_kernels_last_read_seeds_the_plants_reads_to_the_bit() -> None:
+    """After a fused ``step`` the plant's reads of the state come from the kernel's final
+    read (``FusedRigStep.reads``): every readout a sample takes from them (contact point,
+    attitude, speed, energies, both wheels' contacts, a body point's velocity) equals a
+    fresh read of the same state (``set_state`` of the plant's own snapshot empties the
+    cache)."""
+    fused, _ = _rides("bends", Wind.constant(4.0, 200.0))
+    for _ in range(5):
+        fused.step(20)
+        seeded = _readouts(fused)
+        fused.plant.set_state(fused.plant.state())
+        assert _readouts(fused) == seeded

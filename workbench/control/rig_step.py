@@ -46,6 +46,9 @@ from .turn_blend import index_array
 from .turn_follower import TurnFollower
 
 WHEELS = ("rear", "front")
+READ_SLOTS = (k.W_POSES, k.W_JACOBIANS, k.W_TWISTS, k.W_CENTRE, k.W_CONTACTS)
+"""The work slots of the kernel's read of the state, in ``chain_poses.state_reads``'
+order."""
 
 
 class RigData:
@@ -288,8 +291,15 @@ class FusedRigStep:
         """``plant.step(n)`` with the loads' forces from the kernel (module docstring)."""
         self._read_loads()
         self.steps_taken = 0
-        self.plant.step_driven(n, self)
+        self.plant.step_driven(n, self, self.reads)
         self._write_loads()
+
+    def reads(self) -> tuple[NDArray[np.float64], ...]:
+        """The kernel's last read of the state (its final check's, after a ``step``): poses,
+        Jacobians, twists, mass centre and contact rows, copies (``BicyclePlant._reads``'
+        form), for the plant's read cache."""
+        views = self.data.views
+        return tuple(views[slot].copy() for slot in READ_SLOTS)
 
     def __call__(self, q: NDArray[np.float64], qd: NDArray[np.float64],
                  tau: NDArray[np.float64], joint_power: float, check: bool | None) -> bool:
