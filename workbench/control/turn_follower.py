@@ -43,8 +43,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import expm, solve_continuous_are
-from threadpoolctl import ThreadpoolController
 
+from ..core.blas import one_blas_thread
 from ..core.errors import ModelError
 from ..linearisation.steady_turn import SteadyTurn, TurnLinearisation
 from .controllers import BalanceController, Track
@@ -73,11 +73,6 @@ PREVIEW_HORIZON = 1.5
 PREVIEW_STEP = 0.02
 """Spacing (s) of the preview samples."""
 
-
-_BLAS = ThreadpoolController()
-"""numpy's and scipy's BLAS, held to one thread while a node is designed: its matrices
-(about 30 x 30) are too small for threads to pay, and OpenBLAS's second thread spinning
-on a shared core tripled the Riccati solve's CPU time (12 against 34 ms, the same bits)."""
 
 DESIGN_CACHE_BICYCLES = 16
 """How many bicycles (model, tyres, weights, grid) keep their designs in ``_DESIGN_CACHE``."""
@@ -201,7 +196,7 @@ class TurnFollower:
         """
         key = (i, j)
         if key not in self._designs:
-            with _BLAS.limit(limits=1, user_api="blas"):
+            with one_blas_thread():  # 30 x 30: a second thread costs (core.blas)
                 self._designs[key] = self._design(i, j)
         return self._designs[key]
 
