@@ -415,9 +415,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
                 if self.status != "running":
                     break
 
-    def step_driven(self, n: int, drive: Drive,
-                    reads: Callable[[], tuple[NDArray[np.float64], ...]] | None = None
-                    ) -> None:
+    def step_driven(self, n: int, drive: Drive, reads: Callable[[], tuple] | None = None) -> None:
         """``step(n)`` with the generalised forces of every step from ``drive`` instead of
         the loads (a run loop's fused step of loads it knows: ``control.rig_step``), for a
         tyre plant without springs whose one constraint, if any, is the crank's transmission
@@ -425,10 +423,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
         ``drive(q, q', tau, joint_power, check)`` adds them to the pending ``tau`` and
         returns True, or returns False (with ``check``) when the state needs the status
         check (the plant's own ``_check_status`` then rules); after the last step
-        ``drive(..., None)`` only tells whether the state needs it; where it does not,
-        ``reads()`` (if given: the drive's own read of that state, ``chain_poses.
-        state_reads`` of the same q and q', equal to ``_reads``) seeds the state's read
-        cache with q, q' and those reads, so the run loop's samples do not read it again."""
+        ``drive(..., None)`` only tells whether the state needs it; where not, ``reads()``
+        (the drive's own read of that state, equal to ``_reads``) seeds the read cache."""
         if self.status != "running":
             return
         crank_body = self.built.has_crank
@@ -478,8 +474,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
             if not drive(q, qd, tau, 0.0, None):
                 self._check_status()
             elif reads is not None and self.chain.exact:
-                cache = self._step_cache()
-                cache["positions"], cache["velocities"], cache["reads"] = q, qd, reads()
+                self._step_cache().update(positions=q, velocities=qd, reads=reads())
 
     def contact_forces(self) -> dict[str, NDArray[np.float64]]:
         """Ground force on each wheel (N, world axes) from the rolling constraints (zero in tyre
