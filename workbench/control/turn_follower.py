@@ -15,9 +15,10 @@ upright model lacks) and the upright design rides a 2 Hz limit cycle through the
   response to the path's curvature over the next ``PREVIEW_HORIZON`` seconds (its change
   from the node's curvature) - this is what leans the bicycle into a bend before it starts;
 - the node torques are blended bilinearly in (v, a) at the current speed and curvature.
-  Nodes are designed when first needed (0.1-0.4 s each) and kept for the process
+  Nodes are designed when first needed (0.05-0.2 s each) and kept for the process
   (``_DESIGN_CACHE``: every follower of the same bicycle, tyres, weights and grid shares
-  them, so a second ride never designs again); ``precompute`` designs a whole region of the
+  them, so a second ride never designs again) and on disk (``design_store``: a later
+  run of the same code loads them); ``precompute`` designs a whole region of the
   grid up front, for a live run that must not hitch. A node whose steady turn does not
   exist (or whose design fails) is left out of the blend.
 
@@ -48,6 +49,7 @@ from ..core.blas import one_blas_thread
 from ..core.errors import ModelError
 from ..linearisation.steady_turn import SteadyTurn, TurnLinearisation
 from .controllers import BalanceController, Track
+from .design_store import MISSING, DesignStore
 from .turn_blend import follower_torque, index_array
 
 TURN_SPEEDS = (2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0, 25.0)
@@ -161,9 +163,12 @@ class TurnFollower:
         self._speed_nodes = tuple(self.speeds.tolist())
         self._acceleration_nodes = tuple(self.accelerations.tolist())
         self._q = self._state_weights()
-        self._designs = _designs_for(_design_key(
-            model, tuple(tyres), sorted(self.weights.items()), self.preview_times.tolist(),
-            self._speed_nodes, self._acceleration_nodes))
+        key = _design_key(model, tuple(tyres), sorted(self.weights.items()),
+                          self.preview_times.tolist(), self._speed_nodes,
+                          self._acceleration_nodes)
+        self._designs = _designs_for(key)
+        self._store = DesignStore(key)
+        """The designs kept on disk between runs (``design_store``)."""
         self.scheduled(float(np.clip(track_start_speed, self.speeds[0], self.speeds[-1])),
                        0.0)
 
@@ -196,8 +201,14 @@ class TurnFollower:
         """
         key = (i, j)
         if key not in self._designs:
-            with one_blas_thread():  # 30 x 30: a second thread costs (core.blas)
-                self._designs[key] = self._design(i, j)
+            stored = self._store.load(i, j)
+            if stored is MISSING:
+                with one_blas_thread():  # 30 x 30: a second thread costs (core.blas)
+                    design = self._design(i, j)
+                self._store.save(i, j, design)
+            else:
+                design = None if stored is None else TurnDesign(**stored)
+            self._designs[key] = design
         return self._designs[key]
 
     def _design(self, i: int, j: int) -> TurnDesign | None:
