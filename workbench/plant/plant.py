@@ -422,9 +422,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
         (stepped by the fast stepper's own solve, as ``step`` does): before each step
         ``drive(q, q', tau, joint_power, check)`` adds them to the pending ``tau`` and
         returns True, or returns False (with ``check``) when the state needs the status
-        check (the plant's own ``_check_status`` then rules); after the last step
-        ``drive(..., None)`` only tells whether the state needs it; where not, ``reads()``
-        (the drive's own read of that state, equal to ``_reads``) seeds the read cache."""
+        check (the plant's own ``_check_status`` then rules); after the last step ``drive(...,
+        None)`` only tells whether the state needs it (if not, ``reads()`` seeds ``_reads``)."""
         if self.status != "running":
             return
         crank_body = self.built.has_crank
