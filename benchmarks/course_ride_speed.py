@@ -15,7 +15,8 @@ the 3D plant takes over it); ``--whole`` then rides the whole course with the co
 and prints its time and cost. A first, untimed ride of the same part compiles the kernels
 and designs the follower's nodes it meets (kept for the process), so that the two timed
 rides cost the same building; the whole ride designs the rest of its nodes as it meets
-them, as a ride from the command line does.
+them, as a ride from the command line does (or loads them from the follower's design cache
+on disk, ``workbench.control.design_store``: ``WORKBENCH_CACHE_DIR=off`` to design them all).
 """
 
 from __future__ import annotations
