@@ -12,12 +12,12 @@ load, another controller, a course with hills, a wind or power that varies), whi
 loop then steps load by load; ``applies`` tells whether the plant still carries exactly
 those loads with steady wind and power.
 
-The physics is the per-load path's, operation for operation (``rig_kernel``); the gears
-run in the kernel (``GearShifting.shift_for`` for the first step's starting gear), the
-follower's schedule brackets come from ``TurnFollower.blend_at`` when the ride enters a new one. The
-gears shift in the kernel (``components.gear_kernel``, ``GearShifting.shift_for``'s policy on
-its state held as data) from their second step on; a shift is handed back to the shifter
-(its event, the plant's gear ratio) on the step it happens.
+The physics is the per-load path's, operation for operation (``rig_kernel``). The gears
+shift in the kernel (``components.gear_kernel``: ``GearShifting.shift_for``'s policy on the
+shifter's state held as data) from their second step on (the first step's starting gear is
+``shift_for``'s own); a shift is handed back to the shifter (its event, the plant's gear
+ratio) on the step it happens. The follower's schedule brackets come from
+``TurnFollower.blend_at`` when the ride enters a new one.
 """
 
 from __future__ import annotations
@@ -28,8 +28,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..components.drag import AerodynamicLoad
 from ..components import gear_kernel as g
+from ..components.drag import AerodynamicLoad
 from ..components.drivetrain import GearShifting
 from ..components.tyre_kernel import FORCE_FIELDS
 from ..core.errors import ModelError
