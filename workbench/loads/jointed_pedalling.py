@@ -29,7 +29,8 @@ class JointedPedalling:
     As ``workbench.loads.pedalling_rider.PedallingRider`` (the same pedal-force table,
     normalisation by the mean crank rate over the last revolution, automatic shifter through
     ``plant.set_gear_ratio``) but the forces push the pedals through the jointed legs
-    (``RiderConstraints.apply_pedal_force``) and the legs move by the plant's own dynamics.
+    (``RiderConstraints.apply_pedal_table``: ``PedalForces.at``'s forces, each side as
+    ``apply_pedal_force``, in one compiled call) and the legs move by the plant's own dynamics.
     After each ``apply``: ``cadence_rpm``, ``mean_rate``, ``crank_torque`` (N m, of the
     table), ``pedal_power`` (W, of the leg torques), ``work`` (J)."""
 
@@ -63,14 +64,14 @@ class JointedPedalling:
         if not math.isfinite(power):
             raise ModelError("power must be a finite number of watts", field="power",
                              value=power)
-        load = self.forces.at(plant.crank_angle, float(power),
-                              max(self.mean_rate, self._min_rate), self.crank_length)
-        rotation = plant.rear_frame_node.getWorldTransform().rotation()
-        total = 0.0
-        for side, force_xz in (("right", load.right), ("left", load.left)):
-            force = rotation @ np.array([force_xz[0], 0.0, force_xz[1]])
-            total += plant.rider.apply_pedal_force(side, force)
-        self.crank_torque = load.torque
+        table_power, scale = self.forces.normalisation(
+            float(power), max(self.mean_rate, self._min_rate), self.crank_length)
+        torque, total = 0.0, 0.0
+        if scale != 0.0:
+            torque, total = plant.rider.apply_pedal_table(
+                self.forces.coefficients(table_power), plant.crank_angle, scale,
+                self.crank_length)
+        self.crank_torque = torque
         self.pedal_power = total
         self.work += total * plant.dt
 

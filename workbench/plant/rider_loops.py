@@ -41,6 +41,7 @@ from ..core.errors import ModelError
 from ..rider.body import rider_pose
 from ..rider.leg_linkage import ANKLE_PROFILE_CRANK_DEG, ANKLE_PROFILE_PLANTARFLEXION_DEG
 from .constraints import BAUMGARTE_RATE
+from .pedal_kernel import apply_pedal_table
 from .rider_kernel import rider_velocity_rows
 
 if TYPE_CHECKING:
@@ -238,6 +239,15 @@ class RiderConstraints:
                         np.array(lean, dtype=np.int64).reshape(-1, 2))
         self._points = np.zeros((len(point_node), 3))
         self._point_jacobians = np.zeros((len(point_node), 3, n))
+        columns = [list(reads.dofs[node_index(leg["foot"])]) for leg in self.legs]
+        self._pedal_legs = np.array(
+            [[node_index(leg["foot"])] + leg["dofs"] + [column.index(d) for d in leg["dofs"]]
+             for leg, column in zip(self.legs, columns)], dtype=np.int64)
+        self._pedal_offsets = np.array([leg["foot_offset"] for leg in self.legs], dtype=float)
+        self._pedal_frame = frame
+        self.pedal_readout = np.zeros(6)
+        """The last ``apply_pedal_table``'s crank torque (N m), power (W) and the scaled
+        (F_x, F_z) of the right and left pedal (N, rear frame axes)."""
 
     def velocity_rows(self, rows: NDArray[np.float64], target: NDArray[np.float64],
                       rate: float) -> float:
@@ -415,6 +425,27 @@ class RiderConstraints:
         torques = np.asarray(force_world, float) @ jac[:, dofs]
         self.plant.apply_generalized_force(dofs, torques)
         return float(torques @ self.plant.velocities()[dofs])
+
+    def apply_pedal_table(self, coefficients: NDArray[np.float64], crank_angle: float,
+                          scale: float, crank_length: float) -> tuple[float, float]:
+        """Both pedals pushed by the pedal-force table (``PedalForces.coefficients`` at the
+        tabled power, times ``scale``) at ``crank_angle`` in the rear frame's x-z plane, as
+        ``apply_pedal_force`` of each side's ``PedalForces.at`` force does (the same
+        equations, in one compiled call from the plant's body reads:
+        ``pedal_kernel.apply_pedal_table``). Returns (crank torque N m, the leg torques'
+        power W); ``pedal_readout`` holds them with the forces. Raises ModelError (and
+        applies nothing) if a torque is not finite."""
+        reads = self.reads
+        reads.fresh()
+        apply_pedal_table(coefficients, crank_angle, scale, crank_length, reads.poses,
+                          reads.jacobians, reads.dofs, self._pedal_legs, self._pedal_offsets,
+                          self._pedal_frame, self.plant.velocities(), self.plant.dynamics.tau,
+                          self.pedal_readout)
+        torque, power = self.pedal_readout[0:2].tolist()
+        if not (math.isfinite(torque) and math.isfinite(power)):
+            raise ModelError("the pedal forces are not finite", field="pedal_forces",
+                             value=self.pedal_readout.tolist())
+        return torque, power
 
     def leg_power(self, side: str, force_world: NDArray[np.float64]) -> float:
         """Power (W) of ``apply_pedal_force``'s torques at the present rates."""

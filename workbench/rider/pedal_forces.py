@@ -153,7 +153,10 @@ class PedalForces:
         self._cached_power: float | None = None
         self._cached = np.zeros(0)
 
-    def _coefficients(self, power: float) -> NDArray[np.float64]:
+    def coefficients(self, power: float) -> NDArray[np.float64]:
+        """The Fourier coefficients at a tabled power (W): (a_z, b_z, a_x, b_x), each over
+        the harmonics k = 0..n-1, with F(theta) = sum_k a_k cos(k theta) + b_k sin(k theta)
+        for the right pedal (cached for the last power; do not modify)."""
         if power != self._cached_power:
             self._cached_power, self._cached = power, self._spline(power)
         return self._cached
@@ -162,7 +165,7 @@ class PedalForces:
                                                                  NDArray[np.float64]]:
         """Un-normalised (Fx, Fz) on the right and left pedal from the table (N). The left
         pedal is half a turn later: harmonic k changes sign by (-1)^k."""
-        c = self._coefficients(power)
+        c = self.coefficients(power)
         n = self._n
         phase = np.exp(1j * crank_angle * self._harmonics)
         cos_k, sin_k = phase.real, phase.imag
@@ -176,7 +179,7 @@ class PedalForces:
     def mean_tabled_torque(self, power: float, crank_length: float) -> float:
         """Crank-angle average of the tabled torque of both pedals (N m): per pedal
         L (mean(cos theta Fx) - mean(sin theta Fz)) = L (a1x - b1z) / 2."""
-        c = self._coefficients(power)
+        c = self.coefficients(power)
         n = self._n
         a1x, b1z = c[2 * n + 1], c[n + 1]
         return 2.0 * crank_length * 0.5 * (a1x - b1z)
@@ -187,6 +190,23 @@ class PedalForces:
         at a mean crank rate (rad/s), normalised so the revolution's mean power is ``power``
         (module docstring). Raises ModelError for power outside 0-700 W or a non-positive
         cadence."""
+        table_power, scale = self.normalisation(power, mean_cadence_rad_s, crank_length)
+        if scale == 0.0:
+            zero = np.zeros(2)
+            return PedalLoad(right=zero, left=zero.copy(), torque=0.0)
+        right, left = self.tabled(crank_angle, table_power)
+        right, left = scale * right, scale * left
+        return PedalLoad(right=right, left=left,
+                         torque=pedal_torque(right, crank_angle, crank_length)
+                         + pedal_torque(left, crank_angle + math.pi, crank_length))
+
+
+    def normalisation(self, power: float, mean_cadence_rad_s: float, crank_length: float
+                      ) -> tuple[float, float]:
+        """(tabled power, scale s) of ``at``: the row the forces come from (the power, at
+        least the lowest tabled one) and s = P / (omega_mean tau_bar) by which its forces are
+        multiplied (module docstring; s = 0 at zero power). Raises ModelError for power
+        outside 0-700 W or a non-positive cadence."""
         power = check_finite(power, source=None, field="power")
         if not 0.0 <= power <= MAX_POWER_W:
             raise ModelError(f"pedal forces are tabled for 0-{MAX_POWER_W:.0f} W",
@@ -195,16 +215,10 @@ class PedalForces:
             raise ModelError("cadence must be positive to deliver power", field="cadence",
                              value=mean_cadence_rad_s)
         if power == 0.0:
-            zero = np.zeros(2)
-            return PedalLoad(right=zero, left=zero.copy(), torque=0.0)
+            return TABLE_POWERS_W[0], 0.0
         table_power = max(power, TABLE_POWERS_W[0])
-        scale = power / (mean_cadence_rad_s * self.mean_tabled_torque(table_power,
-                                                                      crank_length))
-        right, left = self.tabled(crank_angle, table_power)
-        right, left = scale * right, scale * left
-        return PedalLoad(right=right, left=left,
-                         torque=pedal_torque(right, crank_angle, crank_length)
-                         + pedal_torque(left, crank_angle + math.pi, crank_length))
+        return table_power, power / (mean_cadence_rad_s
+                                     * self.mean_tabled_torque(table_power, crank_length))
 
 
 def pedal_torque(force_xz: NDArray[np.float64], crank_angle: float, crank_length: float
