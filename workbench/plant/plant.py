@@ -51,7 +51,7 @@ from .rotations import (euler_rate_matrix, rotation_vector_rate, rotation_vector
                         rotation_yaw_roll_pitch, yaw_roll_pitch)
 from .skeleton import PlantSkeleton, build_skeleton
 from .state import PlantState
-from .steppers import STEPPER_CLASSES, AccurateStepper, FastStepper
+from .steppers import AccurateStepper, FastStepper, build_stepper
 
 __all__ = ["BAUMGARTE_RATE", "CONTACTS", "DRIFT_LIMIT", "FALL_ROLL", "FLEX_DOFS", "LOAD_PHASES",
            "STEPPERS", "TYRE_PENETRATION_LIMIT", "WHEELS", "BicyclePlant", "Load",
@@ -180,8 +180,8 @@ class BicyclePlant(PlantForces, PlantReadouts):
                                       self.constraints,
                                       RollingContacts.n_rows if self.contact == "rolling"
                                       else 0, self.body_reads)
-        self.integrator: FastStepper | AccurateStepper = STEPPER_CLASSES[self.stepper](
-            self.dynamics, self.dt)
+        self.integrator: FastStepper | AccurateStepper = build_stepper(
+            self.stepper, self.dynamics, self.dt, self.rolling, self.rider, self.transmission)
         """The stepper object (``steppers.py``) named by ``stepper``."""
         self._tau = self.dynamics.tau
         self._wrenches = PendingWrenches(self._tau)

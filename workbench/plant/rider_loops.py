@@ -228,7 +228,7 @@ class RiderConstraints:
             directions.append(tuple(arm["normal"]))
             k += ROWS_PER_ARM
         lean = [(k, self.lean_dof)] if self.hold_lean else []
-        self._tables = (np.array(point_node, dtype=np.int64),
+        self.row_tables = (np.array(point_node, dtype=np.int64),
                         np.array(point_offset, dtype=float).reshape(-1, 3),
                         np.array(coincident, dtype=np.int64).reshape(-1, 2),
                         np.array(plane, dtype=np.int64).reshape(-1, 4),
@@ -237,6 +237,8 @@ class RiderConstraints:
                         np.array(phases, dtype=float).reshape(-1, 2),
                         -1 if self.crank_dof is None else int(self.crank_dof),
                         np.array(lean, dtype=np.int64).reshape(-1, 2))
+        """``rider_kernel.rider_velocity_rows``' index tables, ``point_node`` to ``lean``
+        (the compiled jointed step passes them on)."""
         self._points = np.zeros((len(point_node), 3))
         self._point_jacobians = np.zeros((len(point_node), 3, n))
         columns = [list(reads.dofs[node_index(leg["foot"])]) for leg in self.legs]
@@ -258,7 +260,7 @@ class RiderConstraints:
         reads = self.reads
         reads.fresh()
         return rider_velocity_rows(reads.poses, reads.jacobians, reads.dofs, reads.counts,
-                                   *self._tables,
+                                   *self.row_tables,
                                    self.skeleton.getPositions(),
                                    ANKLE_SPLINE.x, ANKLE_SPLINE.c, rate, self._points,
                                    self._point_jacobians, rows, target)

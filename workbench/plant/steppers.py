@@ -23,9 +23,13 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import DOP853
 
-from .constraints import WHEELS
+from ..core.errors import ModelError
+from .constraints import BAUMGARTE_RATE, WHEELS, RollingContacts, Transmission
 from .dynamics import PlantDynamics
+from .jointed_kernel import jointed_velocity_step
 from .kkt import solve_velocity_step
+from .rider_loops import ANKLE_SPLINE, RiderConstraints
+from .road_surface import FlatRoad
 
 
 class FastStepper:
@@ -131,6 +135,66 @@ class FastStepper:
                 self.dynamics.contact_force[wheel] = self.impulse[3 * k:3 * k + 3] / self.dt
 
 
+class JointedStepper(FastStepper):
+    """``FastStepper`` for the jointed rider rolling on a flat road: the rolling rows, the
+    rider's loop rows, the transmission row, M from the body reads and the solve in one
+    compiled call (``jointed_kernel.jointed_velocity_step``: the same functions on the same
+    arrays, so the same bits as ``FastStepper``'s block by block). Built by the plant where
+    its constraints are exactly those three and its mass matrix is the reads' (``reads``);
+    on another road it steps block by block."""
+
+    def __init__(self, dynamics: PlantDynamics, dt: float, rolling: RollingContacts,
+                 rider: RiderConstraints, transmission: Transmission) -> None:
+        super().__init__(dynamics, dt)
+        ordered = [constraint for constraint, _, _ in self.blocks]
+        reads = dynamics.reads
+        if (len(ordered) != 3 or ordered[0] is not rolling or ordered[2] is not transmission
+                or getattr(ordered[1], "rider", None) is not rider or reads is None
+                or dynamics.springs):
+            raise ModelError("the compiled jointed step needs exactly the rolling, rider and "
+                             "transmission rows, the reads' mass matrix and no springs",
+                             field="stepper", value=[type(c).__name__ for c in ordered])
+        self.reads = reads
+        self.rolling = rolling
+        self.rider = rider
+        self.transmission = transmission
+        self.wheels = np.array(rolling.indices, dtype=np.int64)
+        self.radii = np.array([radius for _, _, radius, _ in rolling.nodes])
+        self.drive = np.array([transmission.hub_dof, transmission.crank_dof], dtype=np.int64)
+        points = rider.row_tables[0].shape[0]
+        self.points = np.zeros((points, 3))
+        self.point_jacobians = np.zeros((points, 3, dynamics.n))
+        self.out = np.zeros(1)
+
+    def step(self, time: float) -> str | None:
+        """``FastStepper.step`` in one compiled call (class docstring)."""
+        road = self.rolling.road
+        if not isinstance(road, FlatRoad):
+            return super().step(time)
+        dynamics = self.dynamics
+        skel = dynamics.skeleton
+        reads = self.reads
+        reads.fresh()
+        qd = skel.getVelocities()
+        info = jointed_velocity_step(
+            reads.poses, reads.jacobians, reads.dofs, reads.counts, reads.masses,
+            reads.centres, reads.inertias, reads.work, reads.mass, self.wheels, self.radii,
+            road.elevation, BAUMGARTE_RATE, self.rider.row_tables, self.rider.n_rows,
+            self.drive, self.transmission.gear_ratio(), skel.getPositions(), ANKLE_SPLINE.x,
+            ANKLE_SPLINE.c, self.points, self.point_jacobians, dynamics.tau,
+            skel.getCoriolisAndGravityForces(), qd, self.dt, self.rows, self.target,
+            self.factor, self.reduced, self.schur, self.solution, self.out)
+        self.drift = float(self.out[0])
+        if info != 0:
+            self.impulse = None
+            raise np.linalg.LinAlgError(f"the mass matrix or the constraint rows' Schur "
+                                        f"complement is not positive definite (pivot {info})")
+        self.impulse = self.solution[dynamics.n:]
+        skel.setVelocities(self.solution[:dynamics.n])
+        skel.integratePositions(self.dt)
+        return None
+
+
 class AccurateStepper:
     """Advance one ``dt`` with DOP853 (rtol 1e-10, atol 1e-12).
 
@@ -204,3 +268,18 @@ class AccurateStepper:
 
 STEPPER_CLASSES = {"fast": FastStepper, "accurate": AccurateStepper}
 """Stepper class by ``PlantOptions.stepper`` name."""
+
+
+def build_stepper(name: str, dynamics: PlantDynamics, dt: float, rolling: RollingContacts,
+                  rider: RiderConstraints | None, transmission: Transmission | None
+                  ) -> FastStepper | AccurateStepper:
+    """The stepper named ``name`` (``STEPPER_CLASSES``) for ``dynamics``; the fast one as a
+    ``JointedStepper`` (one compiled call a step) where the constraints are ``rolling`` on a
+    flat road, the ``rider``'s loops and the ``transmission``, with the reads' mass matrix
+    and no springs."""
+    if (name == "fast" and rider is not None and transmission is not None
+            and isinstance(rolling.road, FlatRoad) and dynamics.reads is not None
+            and not dynamics.springs and len(dynamics.constraints) == 3
+            and rolling in dynamics.constraints and transmission in dynamics.constraints):
+        return JointedStepper(dynamics, dt, rolling, rider, transmission)
+    return STEPPER_CLASSES[name](dynamics, dt)
