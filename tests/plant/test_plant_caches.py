@@ -119,7 +119,7 @@ def test_velocity_step_solves_the_kkt_system() -> None:
     rows = rng.normal(size=(m, n))
     target, force, bias, qd = (rng.normal(size=k) for k in (m, n, n, n))
     solution = np.zeros(n + m)
-    buffers = np.zeros((n, n)), np.zeros((m, n)), np.zeros((m, m))
+    buffers = np.zeros((n, n)), np.zeros((n, m)), np.zeros((m, m))
     assert solve_velocity_step(mass, rows, target, force, bias, qd, dt, *buffers,
                                solution) == 0
     velocity, impulse = solution[:n], solution[n:]
@@ -127,7 +127,7 @@ def test_velocity_step_solves_the_kkt_system() -> None:
     assert np.max(np.abs(mass @ velocity - rows.T @ impulse - top)) < 1e-12 * np.max(np.abs(top))
     assert np.max(np.abs(rows @ velocity - target)) < 1e-12 * np.max(np.abs(target))
     dependent = np.vstack([rows, rows[:1]])  # a repeated row: S singular
-    buffers = np.zeros((n, n)), np.zeros((m + 1, n)), np.zeros((m + 1, m + 1))
+    buffers = np.zeros((n, n)), np.zeros((n, m + 1)), np.zeros((m + 1, m + 1))
     assert solve_velocity_step(mass, dependent, np.zeros(m + 1), force, bias, qd, dt,
                                *buffers, np.zeros(n + m + 1)) != 0
 

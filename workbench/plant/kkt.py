@@ -91,6 +91,35 @@ def _cholesky_in_place(a: NDArray[np.float64], size: int) -> int:
 
 
 @njit(cache=True)
+def _cholesky_upper(mass: NDArray[np.float64], upper: NDArray[np.float64]) -> int:
+    """``_cholesky_in_place`` of ``mass`` (from its lower triangle) with the factor stored
+    transposed, ``upper[j, i]`` = L[i, j] (i >= j): column j of L is then a row, so the update
+    of a column by the earlier ones runs along contiguous memory (vectorised) while each entry
+    gets the same products subtracted in the same order as ``_cholesky_in_place`` (the same
+    bits). Returns as it does."""
+    n = mass.shape[0]
+    for j in range(n):
+        for i in range(j, n):
+            upper[j, i] = mass[i, j]
+    for j in range(n):
+        row = upper[j]
+        for k in range(j):
+            earlier = upper[k]
+            factor = earlier[j]
+            for i in range(j, n):
+                row[i] -= earlier[i] * factor
+        # row[j] is now a[j, j] - sum L[j, k]^2 in the order of ``_cholesky_in_place``.
+        total = row[j]
+        if not total > PIVOT_TOLERANCE * abs(mass[j, j]):
+            return j + 1
+        diagonal = math.sqrt(total)
+        row[j] = diagonal
+        for i in range(j + 1, n):
+            row[i] = row[i] / diagonal
+    return 0
+
+
+@njit(cache=True)
 def _forward(lower: NDArray[np.float64], size: int, x: NDArray[np.float64]) -> None:
     """x <- L^-1 x (L the lower triangle of ``lower``'s leading block)."""
     for i in range(size):
@@ -124,39 +153,57 @@ def solve_velocity_step(mass: NDArray[np.float64], rows: NDArray[np.float64],
         (Y^T Y) L = v_target - Y^T z,    q'+ = C^-T (z + Y L)
 
     (S = A M^-1 A^T = Y^T Y, Golub and Van Loan §4.2 and §12.1: about a third of the work
-    of an LU of the whole (n + m) system). ``factor`` (n x n), ``reduced`` (m x n, Y^T) and
-    ``schur`` (m x m) are work buffers. Returns 0, k + 1 if M's k-th Cholesky pivot is not
-    positive, or n + k + 1 if S's is (dependent constraint rows): ``solution`` is then not
-    a solution."""
+    of an LU of the whole (n + m) system). ``factor`` (n x n, C^T), ``reduced`` (n x m, Y)
+    and ``schur`` (m x m) are work buffers. Returns 0, k + 1 if M's k-th Cholesky pivot is
+    not positive, or n + k + 1 if S's is (dependent constraint rows): ``solution`` is then
+    not a solution.
+
+    The loops over the m right-hand sides of Y and over S's entries run along rows of C^T
+    and Y (vectorised), each entry summing its products in the order of the dot-product form
+    (the triangular solves of ``_forward``, S_cd = sum_j Y_jc Y_jd from j = 0): the same
+    bits, a fraction of the time (the dot-product form waits on each addition in turn)."""
     n = mass.shape[0]
     m = rows.shape[0]
     z = solution[:n]
     for i in range(n):
         momentum = 0.0
         for j in range(n):
-            value = mass[i, j]
-            factor[i, j] = value
-            momentum += value * qd[j]
+            momentum += mass[i, j] * qd[j]
         z[i] = momentum + dt * (force[i] - bias[i])
-    info = _cholesky_in_place(factor, n)
+    info = _cholesky_upper(mass, factor)
     if info != 0:
         return info
-    _forward(factor, n, z)
-    for c in range(m):
-        for j in range(n):
-            reduced[c, j] = rows[c, j]
-        _forward(factor, n, reduced[c])
+    for i in range(n):  # z <- C^-1 z
+        value = z[i]
+        for k in range(i):
+            value -= factor[k, i] * z[k]
+        z[i] = value / factor[i, i]
+    for i in range(n):  # Y <- C^-1 A^T, all m columns at once
+        y = reduced[i]
+        for c in range(m):
+            y[c] = rows[c, i]
+        for k in range(i):
+            lower = factor[k, i]
+            earlier = reduced[k]
+            for c in range(m):
+                y[c] -= lower * earlier[c]
+        diagonal = factor[i, i]
+        for c in range(m):
+            y[c] = y[c] / diagonal
     impulse = solution[n:]
     for c in range(m):
-        value = target[c]
-        for j in range(n):
-            value -= reduced[c, j] * z[j]
-        impulse[c] = value
+        impulse[c] = target[c]
         for d in range(c + 1):
-            total = 0.0
-            for j in range(n):
-                total += reduced[c, j] * reduced[d, j]
-            schur[c, d] = total
+            schur[c, d] = 0.0
+    for j in range(n):
+        y = reduced[j]
+        zj = z[j]
+        for c in range(m):
+            impulse[c] -= y[c] * zj
+            yc = y[c]
+            row = schur[c]
+            for d in range(c + 1):
+                row[d] += yc * y[d]
     info = _cholesky_in_place(schur, m)
     if info != 0:
         return n + info
@@ -165,6 +212,10 @@ def solve_velocity_step(mass: NDArray[np.float64], rows: NDArray[np.float64],
     for c in range(m):
         value = impulse[c]
         for j in range(n):
-            z[j] += reduced[c, j] * value
-    _backward(factor, n, z)
+            z[j] += reduced[j, c] * value
+    for i in range(n - 1, -1, -1):  # z <- C^-T z
+        z[i] /= factor[i, i]
+        value = z[i]
+        for k in range(i):
+            z[k] -= factor[k, i] * value
     return 0

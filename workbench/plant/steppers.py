@@ -64,7 +64,7 @@ class FastStepper:
             first = last
         # Buffers of the hot path (no allocation there but DART's own arrays).
         self.factor = np.zeros((n, n))
-        self.reduced = np.zeros((self.m, n))
+        self.reduced = np.zeros((n, self.m))
         self.schur = np.zeros((self.m, self.m))
         self.solution = np.zeros(n + self.m)
         self.drift = 0.0
