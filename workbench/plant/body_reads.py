@@ -84,12 +84,13 @@ class BodyReads:
             self.stamp = stamp
 
     def read(self) -> None:
-        """Read every node's pose and Jacobian at the skeleton's state (``compiled``'s where
-        given)."""
-        poses, jacobians, world = self.poses, self.jacobians, self.world
+        """Read every node's pose and Jacobian at the skeleton's state (``compiled``'s
+        arrays where given: ``poses`` and ``jacobians`` are then those of the state, not
+        copies; read them after ``fresh()``, do not keep them)."""
         if self.compiled is not None:
-            poses[:], jacobians[:] = self.compiled()
+            self.poses, self.jacobians = self.compiled()
             return
+        poses, jacobians, world = self.poses, self.jacobians, self.world
         for k, node, count in self.reads:
             poses[k] = node.getTransform().matrix()
             jacobians[k, :, :count] = node.getJacobian(world)

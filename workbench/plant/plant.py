@@ -150,7 +150,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self._wheel_rows = np.array([self._node_index[f"{w}_wheel"] for w in WHEELS],
                                     dtype=np.int64)
         self._wheel_radii = np.array([self.wheel_radius[w] for w in WHEELS])
-        compiled_reads = ((lambda: (self._all_poses(), self._all_jacobians()))
+        compiled_reads = ((lambda: self._reads()[:2])
                           if self.chain.exact else None)
         # The rolling rows need only the wheels' Jacobians: the whole compiled read pays
         # for itself where the jointed rider's body reads make it anyway.

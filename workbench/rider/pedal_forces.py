@@ -207,7 +207,8 @@ class PedalForces:
         least the lowest tabled one) and s = P / (omega_mean tau_bar) by which its forces are
         multiplied (module docstring; s = 0 at zero power). Raises ModelError for power
         outside 0-700 W or a non-positive cadence."""
-        power = check_finite(power, source=None, field="power")
+        if type(power) is not float or not 0.0 <= power <= MAX_POWER_W:
+            power = check_finite(power, source=None, field="power")  # the full checks
         if not 0.0 <= power <= MAX_POWER_W:
             raise ModelError(f"pedal forces are tabled for 0-{MAX_POWER_W:.0f} W",
                              field="power", value=power)
