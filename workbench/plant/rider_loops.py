@@ -59,6 +59,10 @@ ANKLE_SPLINE = CubicSpline(np.radians(ANKLE_PROFILE_CRANK_DEG),
                            np.radians(ANKLE_PROFILE_PLANTARFLEXION_DEG), bc_type="periodic")
 """The ankle profile P(theta) of ``workbench.rider.leg_linkage`` (the same periodic cubic spline through
 its table), with the derivatives the constraint rows need."""
+ANKLE_BREAKS = np.ascontiguousarray(ANKLE_SPLINE.x)
+ANKLE_COEFFICIENTS = np.ascontiguousarray(ANKLE_SPLINE.c)
+"""``ANKLE_SPLINE``'s breaks and coefficients as arrays for the compiled rows (scipy's
+properties convert them at every read)."""
 
 
 @dataclass(frozen=True)
@@ -262,7 +266,7 @@ class RiderConstraints:
         return rider_velocity_rows(reads.poses, reads.jacobians, reads.dofs, reads.counts,
                                    *self.row_tables,
                                    self.skeleton.getPositions(),
-                                   ANKLE_SPLINE.x, ANKLE_SPLINE.c, rate, self._points,
+                                   ANKLE_BREAKS, ANKLE_COEFFICIENTS, rate, self._points,
                                    self._point_jacobians, rows, target)
 
     def _crank_angle_rate(self, q: NDArray[np.float64], qd: NDArray[np.float64]

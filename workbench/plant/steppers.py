@@ -28,7 +28,7 @@ from .constraints import BAUMGARTE_RATE, WHEELS, RollingContacts, Transmission
 from .dynamics import PlantDynamics
 from .jointed_kernel import jointed_velocity_step
 from .kkt import solve_velocity_step
-from .rider_loops import ANKLE_SPLINE, RiderConstraints
+from .rider_loops import ANKLE_BREAKS, ANKLE_COEFFICIENTS, RiderConstraints
 from .road_surface import FlatRoad
 
 
@@ -165,32 +165,37 @@ class JointedStepper(FastStepper):
         self.points = np.zeros((points, 3))
         self.point_jacobians = np.zeros((points, 3, dynamics.n))
         self.out = np.zeros(1)
+        self.mass_data = (reads.dofs, reads.counts, reads.masses, reads.centres,
+                          reads.inertias, reads.work, reads.mass, self.wheels, self.radii)
+        self.row_data = (BAUMGARTE_RATE, rider.row_tables, rider.n_rows, self.drive)
+        self.rider_data = (ANKLE_BREAKS, ANKLE_COEFFICIENTS, self.points,
+                           self.point_jacobians, dynamics.tau)
+        self.velocity = self.solution[:dynamics.n]
+        self.impulses = self.solution[dynamics.n:]
+        """Views of ``solution``: q'+ and the constraint impulses L."""
+        self.solve_data = (dt, self.rows, self.target, self.factor, self.reduced,
+                           self.schur, self.solution, self.out)
 
     def step(self, time: float) -> str | None:
         """``FastStepper.step`` in one compiled call (class docstring)."""
         road = self.rolling.road
         if not isinstance(road, FlatRoad):
             return super().step(time)
-        dynamics = self.dynamics
-        skel = dynamics.skeleton
+        skel = self.dynamics.skeleton
         reads = self.reads
         reads.fresh()
         qd = skel.getVelocities()
         info = jointed_velocity_step(
-            reads.poses, reads.jacobians, reads.dofs, reads.counts, reads.masses,
-            reads.centres, reads.inertias, reads.work, reads.mass, self.wheels, self.radii,
-            road.elevation, BAUMGARTE_RATE, self.rider.row_tables, self.rider.n_rows,
-            self.drive, self.transmission.gear_ratio(), skel.getPositions(), ANKLE_SPLINE.x,
-            ANKLE_SPLINE.c, self.points, self.point_jacobians, dynamics.tau,
-            skel.getCoriolisAndGravityForces(), qd, self.dt, self.rows, self.target,
-            self.factor, self.reduced, self.schur, self.solution, self.out)
+            reads.poses, reads.jacobians, *self.mass_data, road.elevation, *self.row_data,
+            self.transmission.gear_ratio(), skel.getPositions(), *self.rider_data,
+            skel.getCoriolisAndGravityForces(), qd, *self.solve_data)
         self.drift = float(self.out[0])
         if info != 0:
             self.impulse = None
             raise np.linalg.LinAlgError(f"the mass matrix or the constraint rows' Schur "
                                         f"complement is not positive definite (pivot {info})")
-        self.impulse = self.solution[dynamics.n:]
-        skel.setVelocities(self.solution[:dynamics.n])
+        self.impulse = self.impulses
+        skel.setVelocities(self.velocity)
         skel.integratePositions(self.dt)
         return None
 
