@@ -20,6 +20,7 @@ import pytest
 from workbench.core.errors import ModelError
 from workbench.loads.jointed_pedalling import JointedPedalling
 from workbench.plant import build_plant
+from workbench.plant.kkt import solve_tree_velocity_step, solve_velocity_step
 from workbench.plant.steppers import FastStepper, JointedStepper
 
 STEPS = 300
@@ -154,3 +155,55 @@ def test_compiled_pedal_forces_refuse_a_non_finite_result():
     with pytest.raises(ModelError, match="pedal forces are not finite"):
         plant.rider.apply_pedal_table(coefficients, 0.3, 1.0, load.crank_length)
     assert not np.any(plant.generalized_forces())
+
+
+def test_tree_solve_is_the_dense_solve_at_every_state_of_a_ride():
+    """At every state of a 0.3 s pedalling ride the tree-factored solve
+    (``kkt.solve_tree_velocity_step``, M = L^T L along the kinematic tree) gives the dense
+    Cholesky Schur solve's velocities to 3e-14 of their largest entry (measured 3.0e-15) and
+    its constraint impulses to 1e-11 of theirs (measured 1.1e-12: the impulses of the nearly
+    dependent loop rows are the less well conditioned part)."""
+    plant = _plant()
+    plant.add_load(JointedPedalling(plant.model, 200.0))
+    integrator, reads = plant.integrator, plant.body_reads
+    n, m = plant.n, integrator.m
+    worst = np.zeros(2)
+    for _ in range(STEPS):
+        plant.step(1)
+        assert plant.status == "running", plant.status_reason
+        for constraint, rows, target in integrator.blocks:
+            constraint.velocity_rows(plant.velocities(), rows, target)
+        reads.fresh()
+        mass = reads.mass_matrix()
+        force = np.random.default_rng(len(plant.positions())).normal(size=n)
+        arguments = (integrator.rows, integrator.target, force,
+                     plant.skeleton.getCoriolisAndGravityForces(), plant.velocities(), 1e-3)
+        dense, tree = np.zeros(n + m), np.zeros(n + m)
+        assert solve_velocity_step(mass, *arguments, np.zeros((n, n)), np.zeros((n, m)),
+                                   np.zeros((m, m)), dense) == 0
+        assert solve_tree_velocity_step(mass, reads.parents, *arguments, np.zeros((n, n)),
+                                        np.zeros((n, m)), np.zeros((m, m)), tree) == 0
+        for k, part in enumerate((slice(0, n), slice(n, n + m))):
+            worst[k] = max(worst[k], float(np.max(np.abs(tree[part] - dense[part]))
+                                           / np.max(np.abs(dense[part]))))
+    assert worst[0] < 3e-14
+    assert worst[1] < 1e-11
+
+
+def test_ride_on_the_compiled_step_stays_on_the_dart_mass_matrix_ride():
+    """The compiled jointed step (M from the body reads, factored along the tree) against the
+    fast step with DART's mass matrix and the dense solve (``dynamics.reads`` None), 0.3 s
+    pedalling 200 W: at every step the positions within 3e-13 (m or rad; measured 2.9e-14),
+    the velocities within 4e-12 (measured 4.0e-13) and the pedal power within 4e-11 W
+    (measured 3.6e-12)."""
+    compiled, dart_mass = _plant(), _plant(block_by_block=True)
+    dart_mass.dynamics.reads = None
+    one = _ride(compiled, JointedPedalling(compiled.model, 200.0))
+    other = _ride(dart_mass, JointedPedalling(dart_mass.model, 200.0))
+    worst = np.zeros(3)
+    for a, b in zip(one, other):
+        worst = np.maximum(worst, [float(np.max(np.abs(a[0] - b[0]))),
+                                   float(np.max(np.abs(a[1] - b[1]))), abs(a[5] - b[5])])
+    assert worst[0] < 3e-13
+    assert worst[1] < 4e-12
+    assert worst[2] < 4e-11

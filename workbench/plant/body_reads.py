@@ -53,6 +53,16 @@ class BodyReads:
         for k, node in enumerate(self.nodes):
             self.dofs[k, :counts[k]] = [node.getDependentGenCoordIndex(i)
                                         for i in range(counts[k])]
+        self.parents = np.full(skeleton.getNumDofs(), -1, dtype=np.int64)
+        """Each dof's predecessor on its path from the root (-1 at the root), from the nodes'
+        dependent dofs: the kinematic tree over which M factors without fill-in
+        (``kkt.solve_tree_velocity_step``)."""
+        for k in range(len(self.nodes)):
+            path = self.dofs[k, :counts[k]].tolist()
+            for before, dof in zip(path[:-1], path[1:]):
+                if not before < dof or self.parents[dof] not in (-1, before):
+                    raise ValueError(f"dof {dof} of body node {k} has two predecessors")
+                self.parents[dof] = before
         self.reads = [(k, node, counts[k]) for k, node in enumerate(self.nodes)]
         self.poses = np.zeros((len(self.nodes), 4, 4))
         self.jacobians = np.zeros((len(self.nodes), 6, max(counts)))

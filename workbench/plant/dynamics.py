@@ -13,7 +13,7 @@ rear and the front wheel when rolling). Without constraints DART's own forward d
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Callable, Sequence
 
 import dartpy as dart
 import numpy as np
@@ -42,6 +42,10 @@ class PlantDynamics:
         """Rows of the rolling contacts (the first constraint's 6, or 0)."""
         self.contact_force = {wheel: np.zeros(3) for wheel in WHEELS}
         """Ground force on each wheel (N, world axes) from the last solve."""
+        self.positions: Callable[[], NDArray[np.float64]] = skeleton.getPositions
+        self.velocities: Callable[[], NDArray[np.float64]] = skeleton.getVelocities
+        """q and q' at the skeleton's state, read-only (the plant puts its per-state cached
+        reads here: the status check of the last step has read them already)."""
         self.reads = reads if reads is not None and reads.exact_mass else None
         """The body reads whose mass matrix the fast stepper uses (``body_reads``), or None:
         DART's."""

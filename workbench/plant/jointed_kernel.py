@@ -14,9 +14,11 @@ the ankle profile, hands on the bar; paper §4.1-4.3) and the crank's transmissi
 q'_hub - G q'_crank = 0 (``constraints.Transmission``), and M is assembled from the body
 reads, M = sum m J_c^T J_c + J_w^T I J_w (``body_reads.assemble_mass_matrix``, Featherstone
 §6.2). ``jointed_velocity_step`` calls those same compiled functions on the same arrays in
-the same order and then ``kkt.solve_velocity_step``: the state of every step is the
-block-by-block stepper's to the bit (``tests/loads/test_jointed_step.py``), in one dispatch
-instead of five and without the Python between them.
+the same order and then ``kkt.solve_tree_velocity_step`` (M = L^T L along the kinematic
+tree, Featherstone §6.5, as the block-by-block stepper does with the reads' M): the state
+of every step is the block-by-block stepper's to the bit
+(``tests/loads/test_jointed_step.py``), in one dispatch instead of five and without the
+Python between them.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from .body_reads import assemble_mass_matrix
-from .kkt import solve_velocity_step
+from .kkt import solve_tree_velocity_step
 from .rider_kernel import rider_velocity_rows
 from .rolling_kernel import flat_rolling_rows
 
@@ -36,7 +38,8 @@ def jointed_velocity_step(poses: NDArray[np.float64], jacobians: NDArray[np.floa
                           dofs: NDArray[np.int64], counts: NDArray[np.int64],
                           masses: NDArray[np.float64], centres: NDArray[np.float64],
                           inertias: NDArray[np.float64], work: NDArray[np.float64],
-                          mass: NDArray[np.float64], wheels: NDArray[np.int64],
+                          mass: NDArray[np.float64], parents: NDArray[np.int64],
+                          wheels: NDArray[np.int64],
                           radii: NDArray[np.float64], elevation: float, rate: float,
                           rider: tuple, rider_rows: int, drive: NDArray[np.int64],
                           gear_ratio: float, q: NDArray[np.float64],
@@ -53,7 +56,8 @@ def jointed_velocity_step(poses: NDArray[np.float64], jacobians: NDArray[np.floa
     ``FastStepper.drift``). Returns ``solve_velocity_step``'s pivot code (0: solved).
 
     ``poses``/``jacobians``/``dofs``/``counts`` the body reads, ``masses``/``centres``/
-    ``inertias``/``work`` the mass matrix's data (``BodyReads``); ``wheels`` the two wheel
+    ``inertias``/``work`` the mass matrix's data and ``parents`` the dofs' tree
+    (``BodyReads``); ``wheels`` the two wheel
     nodes (rear, front), ``radii`` theirs; ``rider`` the nine index tables of
     ``RiderConstraints`` (``rider_velocity_rows``' arguments from ``point_node`` to
     ``lean``); ``drive`` (hub dof, crank dof); ``breaks``/``coefficients`` the ankle
@@ -82,5 +86,5 @@ def jointed_velocity_step(poses: NDArray[np.float64], jacobians: NDArray[np.floa
     target[last] = 0.0
     out[0] = drift
     assemble_mass_matrix(poses, jacobians, dofs, counts, masses, centres, inertias, work, mass)
-    return solve_velocity_step(mass, rows, target, force, bias, qd, dt, factor, reduced,
-                               schur, solution)
+    return solve_tree_velocity_step(mass, parents, rows, target, force, bias, qd, dt,
+                                    factor, reduced, schur, solution)

@@ -102,20 +102,18 @@ def _cholesky_upper(mass: NDArray[np.float64], upper: NDArray[np.float64]) -> in
         for i in range(j, n):
             upper[j, i] = mass[i, j]
     for j in range(n):
-        row = upper[j]
         for k in range(j):
-            earlier = upper[k]
-            factor = earlier[j]
+            factor = upper[k, j]
             for i in range(j, n):
-                row[i] -= earlier[i] * factor
-        # row[j] is now a[j, j] - sum L[j, k]^2 in the order of ``_cholesky_in_place``.
-        total = row[j]
+                upper[j, i] -= upper[k, i] * factor
+        # upper[j, j] is now a[j, j] - sum L[j, k]^2 in the order of ``_cholesky_in_place``.
+        total = upper[j, j]
         if not total > PIVOT_TOLERANCE * abs(mass[j, j]):
             return j + 1
         diagonal = math.sqrt(total)
-        row[j] = diagonal
+        upper[j, j] = diagonal
         for i in range(j + 1, n):
-            row[i] = row[i] / diagonal
+            upper[j, i] = upper[j, i] / diagonal
     return 0
 
 
@@ -179,31 +177,27 @@ def solve_velocity_step(mass: NDArray[np.float64], rows: NDArray[np.float64],
             value -= factor[k, i] * z[k]
         z[i] = value / factor[i, i]
     for i in range(n):  # Y <- C^-1 A^T, all m columns at once
-        y = reduced[i]
         for c in range(m):
-            y[c] = rows[c, i]
+            reduced[i, c] = rows[c, i]
         for k in range(i):
             lower = factor[k, i]
-            earlier = reduced[k]
             for c in range(m):
-                y[c] -= lower * earlier[c]
+                reduced[i, c] -= lower * reduced[k, c]
         diagonal = factor[i, i]
         for c in range(m):
-            y[c] = y[c] / diagonal
+            reduced[i, c] = reduced[i, c] / diagonal
     impulse = solution[n:]
     for c in range(m):
         impulse[c] = target[c]
         for d in range(c + 1):
             schur[c, d] = 0.0
     for j in range(n):
-        y = reduced[j]
         zj = z[j]
         for c in range(m):
-            impulse[c] -= y[c] * zj
-            yc = y[c]
-            row = schur[c]
+            yc = reduced[j, c]
+            impulse[c] -= yc * zj
             for d in range(c + 1):
-                row[d] += yc * y[d]
+                schur[c, d] += yc * reduced[j, d]
     info = _cholesky_in_place(schur, m)
     if info != 0:
         return n + info
@@ -218,4 +212,119 @@ def solve_velocity_step(mass: NDArray[np.float64], rows: NDArray[np.float64],
         value = z[i]
         for k in range(i):
             z[k] -= factor[k, i] * value
+    return 0
+
+
+@njit(cache=True)
+def _ltl_in_place(mass: NDArray[np.float64], parents: NDArray[np.int64],
+                  factor: NDArray[np.float64]) -> int:
+    """M = L^T L, L lower triangular with the sparsity of the kinematic tree (no fill-in):
+    Featherstone, Rigid Body Dynamics Algorithms, §6.5 (Table 6.3), ``parents[i]`` the dof
+    before dof i on its path from the root (-1 at the root; every M[i, j] off that pattern
+    is zero, as for any tree's joint-space inertia). L is written over ``factor``'s lower
+    triangle. Returns 0, or k + 1 if the k-th pivot is not above ``PIVOT_TOLERANCE`` of M's
+    diagonal entry."""
+    n = mass.shape[0]
+    for i in range(n):
+        for j in range(i + 1):
+            factor[i, j] = mass[i, j]
+    for k in range(n - 1, -1, -1):
+        total = factor[k, k]
+        if not total > PIVOT_TOLERANCE * abs(mass[k, k]):
+            return k + 1
+        diagonal = math.sqrt(total)
+        factor[k, k] = diagonal
+        i = parents[k]
+        while i >= 0:
+            factor[k, i] /= diagonal
+            i = parents[i]
+        i = parents[k]
+        while i >= 0:
+            lower = factor[k, i]
+            j = i
+            while j >= 0:
+                factor[i, j] -= lower * factor[k, j]
+                j = parents[j]
+            i = parents[i]
+    return 0
+
+
+@njit(cache=True)
+def solve_tree_velocity_step(mass: NDArray[np.float64], parents: NDArray[np.int64],
+                             rows: NDArray[np.float64], target: NDArray[np.float64],
+                             force: NDArray[np.float64], bias: NDArray[np.float64],
+                             qd: NDArray[np.float64], dt: float, factor: NDArray[np.float64],
+                             reduced: NDArray[np.float64], schur: NDArray[np.float64],
+                             solution: NDArray[np.float64]) -> int:
+    """``solve_velocity_step`` with M = L^T L factored along the kinematic tree
+    (``_ltl_in_place``: ``parents`` the dofs' tree) instead of C C^T: with r as there,
+    Y = L^-T A^T, z = L^-T r,
+
+        (Y^T Y) L_c = v_target - Y^T z,    q'+ = L^-1 (z + Y L_c)
+
+    (S = A M^-1 A^T = Y^T Y since M^-1 = L^-1 L^-T). The factor has no fill-in and each
+    triangular solve visits a dof's ancestors only, and a column of Y stays on the tree's
+    paths to the bodies its row touches (the zeros are skipped in S): a fraction of the work
+    for a many-body tree. The same system, solved to rounding (~1e-15 relative of
+    ``solve_velocity_step``'s). Buffers and returns as ``solve_velocity_step``."""
+    n = mass.shape[0]
+    m = rows.shape[0]
+    z = solution[:n]
+    for i in range(n):
+        momentum = 0.0
+        for j in range(n):
+            momentum += mass[i, j] * qd[j]
+        z[i] = momentum + dt * (force[i] - bias[i])
+    info = _ltl_in_place(mass, parents, factor)
+    if info != 0:
+        return info
+    for i in range(n):
+        for c in range(m):
+            reduced[i, c] = rows[c, i]
+    for i in range(n - 1, -1, -1):  # z <- L^-T z, Y <- L^-T A^T
+        diagonal = factor[i, i]
+        z[i] /= diagonal
+        value = z[i]
+        nonzero = False
+        for c in range(m):
+            reduced[i, c] = reduced[i, c] / diagonal
+            nonzero = nonzero or reduced[i, c] != 0.0
+        j = parents[i]
+        while j >= 0:
+            lower = factor[i, j]
+            z[j] -= lower * value
+            if nonzero:
+                for c in range(m):
+                    reduced[j, c] -= lower * reduced[i, c]
+            j = parents[j]
+    impulse = solution[n:]
+    for c in range(m):
+        impulse[c] = target[c]
+        for d in range(c + 1):
+            schur[c, d] = 0.0
+    for j in range(n):
+        zj = z[j]
+        for c in range(m):
+            yc = reduced[j, c]
+            if yc != 0.0:
+                impulse[c] -= yc * zj
+                for d in range(c + 1):
+                    schur[c, d] += yc * reduced[j, d]
+    info = _cholesky_in_place(schur, m)
+    if info != 0:
+        return n + info
+    _forward(schur, m, impulse)
+    _backward(schur, m, impulse)
+    for j in range(n):
+        value = z[j]
+        for c in range(m):
+            value += reduced[j, c] * impulse[c]
+        z[j] = value
+    for i in range(n):  # z <- L^-1 z
+        value = z[i]
+        j = parents[i]
+        while j >= 0:
+            value -= factor[i, j] * z[j]
+            j = parents[j]
+        z[i] = value / factor[i, i]
     return 0

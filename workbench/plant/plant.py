@@ -180,6 +180,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
                                       self.constraints,
                                       RollingContacts.n_rows if self.contact == "rolling"
                                       else 0, self.body_reads)
+        self.dynamics.positions, self.dynamics.velocities = self.positions, self.velocities
         self.integrator: FastStepper | AccurateStepper = build_stepper(
             self.stepper, self.dynamics, self.dt, self.rolling, self.rider, self.transmission)
         """The stepper object (``steppers.py``) named by ``stepper``."""

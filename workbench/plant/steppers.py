@@ -27,7 +27,7 @@ from ..core.errors import ModelError
 from .constraints import BAUMGARTE_RATE, WHEELS, RollingContacts, Transmission
 from .dynamics import PlantDynamics
 from .jointed_kernel import jointed_velocity_step
-from .kkt import solve_velocity_step
+from .kkt import solve_tree_velocity_step, solve_velocity_step
 from .rider_loops import ANKLE_BREAKS, ANKLE_COEFFICIENTS, RiderConstraints
 from .road_surface import FlatRoad
 
@@ -93,9 +93,9 @@ class FastStepper:
             skel.integrateVelocities(dt)
             skel.integratePositions(dt)
             return None
-        qd = skel.getVelocities()
+        qd = dynamics.velocities()
         if dynamics.springs:
-            force = force + dynamics.spring_forces(skel.getPositions(), qd)
+            force = force + dynamics.spring_forces(dynamics.positions(), qd)
         if self.m == 0:
             skel.setForces(force)
             skel.computeForwardDynamics()
@@ -109,14 +109,17 @@ class FastStepper:
                 drift = error
         self.drift = drift
         reads = dynamics.reads
-        if reads is not None:
+        if reads is not None:  # M from the reads, factored along the tree
             reads.fresh()
-            mass = reads.mass_matrix()
+            info = solve_tree_velocity_step(reads.mass_matrix(), reads.parents, self.rows,
+                                            self.target, force,
+                                            skel.getCoriolisAndGravityForces(), qd, dt,
+                                            self.factor, self.reduced, self.schur,
+                                            self.solution)
         else:
-            mass = skel.getMassMatrix()
-        info = solve_velocity_step(mass, self.rows, self.target, force,
-                                   skel.getCoriolisAndGravityForces(), qd, dt, self.factor,
-                                   self.reduced, self.schur, self.solution)
+            info = solve_velocity_step(skel.getMassMatrix(), self.rows, self.target, force,
+                                       skel.getCoriolisAndGravityForces(), qd, dt,
+                                       self.factor, self.reduced, self.schur, self.solution)
         solution = self.solution
         if info != 0:
             self.impulse = None
@@ -166,7 +169,8 @@ class JointedStepper(FastStepper):
         self.point_jacobians = np.zeros((points, 3, dynamics.n))
         self.out = np.zeros(1)
         self.mass_data = (reads.dofs, reads.counts, reads.masses, reads.centres,
-                          reads.inertias, reads.work, reads.mass, self.wheels, self.radii)
+                          reads.inertias, reads.work, reads.mass, reads.parents, self.wheels,
+                          self.radii)
         self.row_data = (BAUMGARTE_RATE, rider.row_tables, rider.n_rows, self.drive)
         self.rider_data = (ANKLE_BREAKS, ANKLE_COEFFICIENTS, self.points,
                            self.point_jacobians, dynamics.tau)
@@ -181,14 +185,14 @@ class JointedStepper(FastStepper):
         road = self.rolling.road
         if not isinstance(road, FlatRoad):
             return super().step(time)
-        skel = self.dynamics.skeleton
+        dynamics = self.dynamics
+        skel = dynamics.skeleton
         reads = self.reads
         reads.fresh()
-        qd = skel.getVelocities()
         info = jointed_velocity_step(
             reads.poses, reads.jacobians, *self.mass_data, road.elevation, *self.row_data,
-            self.transmission.gear_ratio(), skel.getPositions(), *self.rider_data,
-            skel.getCoriolisAndGravityForces(), qd, *self.solve_data)
+            self.transmission.gear_ratio(), dynamics.positions(), *self.rider_data,
+            skel.getCoriolisAndGravityForces(), dynamics.velocities(), *self.solve_data)
         self.drift = float(self.out[0])
         if info != 0:
             self.impulse = None
