@@ -127,19 +127,21 @@ def assemble_mass_matrix(poses: NDArray[np.float64], jacobians: NDArray[np.float
     for i in range(n):
         for j in range(n):
             mass[i, j] = 0.0
+    rotated = np.empty((3, 3))
+    world_inertia = np.empty((3, 3))
     for k in range(poses.shape[0]):
         pose, jac, count, m = poses[k], jacobians[k], counts[k], masses[k]
         c0 = pose[0, 0] * centres[k, 0] + pose[0, 1] * centres[k, 1] + pose[0, 2] * centres[k, 2]
         c1 = pose[1, 0] * centres[k, 0] + pose[1, 1] * centres[k, 1] + pose[1, 2] * centres[k, 2]
         c2 = pose[2, 0] * centres[k, 0] + pose[2, 1] * centres[k, 1] + pose[2, 2] * centres[k, 2]
-        world_inertia = np.zeros((3, 3))
+        for a in range(3):  # R I_b, then (R I_b) R^T: I = R I_b R^T in world axes
+            for q in range(3):
+                rotated[a, q] = (pose[a, 0] * inertias[k, 0, q] + pose[a, 1] * inertias[k, 1, q]
+                                 + pose[a, 2] * inertias[k, 2, q])
         for a in range(3):
             for b in range(3):
-                total = 0.0
-                for p in range(3):
-                    for q in range(3):
-                        total += pose[a, p] * inertias[k, p, q] * pose[b, q]
-                world_inertia[a, b] = total
+                world_inertia[a, b] = (rotated[a, 0] * pose[b, 0] + rotated[a, 1] * pose[b, 1]
+                                       + rotated[a, 2] * pose[b, 2])
         for c in range(count):
             w0, w1, w2 = jac[0, c], jac[1, c], jac[2, c]
             work[0, c] = jac[3, c] - (c1 * w2 - c2 * w1)
