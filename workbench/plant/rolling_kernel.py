@@ -22,6 +22,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from .kkt import solve_velocity_step
+
 
 @njit(cache=True)
 def flat_rolling_rows(jacobian: NDArray[np.float64], dofs: NDArray[np.int64],
@@ -51,3 +53,44 @@ def flat_rolling_rows(jacobian: NDArray[np.float64], dofs: NDArray[np.int64],
         rows[first + 1, column] = jacobian[4, c] - (rz * w0 - rx * w2)
         rows[first + 2, column] = jacobian[5, c] - (rx * w1 - ry * w0)
     return height
+
+
+@njit(cache=True)
+def rolling_velocity_step(rear_jacobian: NDArray[np.float64], rear_dofs: NDArray[np.int64],
+                          rear_height: float, front_jacobian: NDArray[np.float64],
+                          front_dofs: NDArray[np.int64], front_height: float,
+                          radii: NDArray[np.float64], elevation: float, rate: float,
+                          drive: NDArray[np.int64], gear_ratio: float,
+                          mass: NDArray[np.float64], force: NDArray[np.float64],
+                          bias: NDArray[np.float64], qd: NDArray[np.float64], dt: float,
+                          rows: NDArray[np.float64], target: NDArray[np.float64],
+                          factor: NDArray[np.float64], reduced: NDArray[np.float64],
+                          schur: NDArray[np.float64], solution: NDArray[np.float64],
+                          out: NDArray[np.float64]) -> int:
+    """The rolling plant's fast step in one call: both wheels' rows (``flat_rolling_rows``,
+    rear rows 0-2, front 3-5, from each wheel node's world Jacobian and centre height), the
+    crank's transmission row q'_hub - G q'_crank = 0 as row 6 where ``drive`` = (hub dof,
+    crank dof) is not (-1, -1), then ``kkt.solve_velocity_step`` with DART's M and h: the
+    functions ``FastStepper`` calls block by block, on the same arrays in the same order (the
+    same bits). ``out[0]`` the largest contact height error (``FastStepper.drift``); returns
+    the solve's pivot code."""
+    drift = 0.0
+    height = flat_rolling_rows(rear_jacobian, rear_dofs, rear_height, radii[0], elevation,
+                               rate, 0, rows, target)
+    if height > drift:
+        drift = height
+    elif -height > drift:
+        drift = -height
+    height = flat_rolling_rows(front_jacobian, front_dofs, front_height, radii[1], elevation,
+                               rate, 3, rows, target)
+    if height > drift:
+        drift = height
+    elif -height > drift:
+        drift = -height
+    if drive[0] >= 0:
+        rows[6, drive[0]] = 1.0
+        rows[6, drive[1]] = -gear_ratio
+        target[6] = 0.0
+    out[0] = drift
+    return solve_velocity_step(mass, rows, target, force, bias, qd, dt, factor, reduced,
+                               schur, solution)

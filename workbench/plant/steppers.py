@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import dartpy as dart
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import DOP853
@@ -27,6 +28,7 @@ from ..core.errors import ModelError
 from .constraints import BAUMGARTE_RATE, WHEELS, RollingContacts, Transmission
 from .dynamics import PlantDynamics
 from .jointed_kernel import jointed_velocity_step
+from .rolling_kernel import rolling_velocity_step
 from .kkt import solve_tree_velocity_step, solve_velocity_step
 from .rider_loops import ANKLE_BREAKS, ANKLE_COEFFICIENTS, RiderConstraints
 from .road_surface import FlatRoad
@@ -204,6 +206,72 @@ class JointedStepper(FastStepper):
         return None
 
 
+class RollingStepper(FastStepper):
+    """``FastStepper`` for the rolling plant on a flat road without a jointed rider (the
+    benchmark bicycle; road59 with its rider fused, whose crank adds the transmission row):
+    both wheels' rows, the transmission row and the solve with DART's M and h in one compiled
+    call (``rolling_kernel.rolling_velocity_step``: the blocks' functions on the same arrays,
+    the same bits as ``FastStepper``). Built by ``build_stepper``; on another road it steps
+    block by block."""
+
+    def __init__(self, dynamics: PlantDynamics, dt: float, rolling: RollingContacts,
+                 transmission: Transmission | None) -> None:
+        super().__init__(dynamics, dt)
+        expected = [rolling] + ([transmission] if transmission is not None else [])
+        if ([constraint for constraint, _, _ in self.blocks] != expected
+                or dynamics.reads is not None or dynamics.springs):
+            raise ModelError("the compiled rolling step needs exactly the rolling (and "
+                             "transmission) rows, DART's mass matrix and no springs",
+                             field="stepper", value=[type(c).__name__ for c, _, _ in
+                                                     self.blocks])
+        self.rolling = rolling
+        self.transmission = transmission
+        (_, rear, rear_radius, rear_dofs), (_, front, front_radius, front_dofs) = rolling.nodes
+        self.rear, self.front = rear, front
+        self.rear_dofs, self.front_dofs = rear_dofs, front_dofs
+        self.radii = np.array([rear_radius, front_radius])
+        self.drive = (np.array([transmission.hub_dof, transmission.crank_dof], dtype=np.int64)
+                      if transmission is not None else np.array([-1, -1], dtype=np.int64))
+        self.world = dart.dynamics.Frame.World()
+        self.out = np.zeros(1)
+        self.velocity = self.solution[:dynamics.n]
+        self.impulses = self.solution[dynamics.n:]
+        """Views of ``solution``: q'+ and the constraint impulses L."""
+        self.solve_data = (dt, self.rows, self.target, self.factor, self.reduced,
+                           self.schur, self.solution, self.out)
+
+    def _height(self, node: dart.dynamics.BodyNode) -> float:
+        """A wheel centre's height, read as ``RollingContacts.velocity_rows`` reads it."""
+        if self.rolling.centred:
+            return float(node.getCOM()[2])
+        return float(node.getTransform().translation()[2])
+
+    def step(self, time: float) -> str | None:
+        """``FastStepper.step`` in one compiled call (class docstring)."""
+        road = self.rolling.road
+        if not isinstance(road, FlatRoad):
+            return super().step(time)
+        dynamics = self.dynamics
+        skel = dynamics.skeleton
+        rear, front, world = self.rear, self.front, self.world
+        gear = self.transmission.gear_ratio() if self.transmission is not None else 0.0
+        info = rolling_velocity_step(
+            rear.getJacobian(world), self.rear_dofs, self._height(rear),
+            front.getJacobian(world), self.front_dofs, self._height(front), self.radii,
+            road.elevation, BAUMGARTE_RATE, self.drive, gear, skel.getMassMatrix(),
+            dynamics.tau, skel.getCoriolisAndGravityForces(), dynamics.velocities(),
+            *self.solve_data)
+        self.drift = float(self.out[0])
+        if info != 0:
+            self.impulse = None
+            raise np.linalg.LinAlgError(f"the mass matrix or the constraint rows' Schur "
+                                        f"complement is not positive definite (pivot {info})")
+        self.impulse = self.impulses
+        skel.setVelocities(self.velocity)
+        skel.integratePositions(self.dt)
+        return None
+
+
 class AccurateStepper:
     """Advance one ``dt`` with DOP853 (rtol 1e-10, atol 1e-12).
 
@@ -285,10 +353,17 @@ def build_stepper(name: str, dynamics: PlantDynamics, dt: float, rolling: Rollin
     """The stepper named ``name`` (``STEPPER_CLASSES``) for ``dynamics``; the fast one as a
     ``JointedStepper`` (one compiled call a step) where the constraints are ``rolling`` on a
     flat road, the ``rider``'s loops and the ``transmission``, with the reads' mass matrix
-    and no springs."""
+    and no springs, and as a ``RollingStepper`` where they are ``rolling`` on a flat road
+    (and the ``transmission``) with DART's mass matrix and no springs."""
     if (name == "fast" and rider is not None and transmission is not None
             and isinstance(rolling.road, FlatRoad) and dynamics.reads is not None
             and not dynamics.springs and len(dynamics.constraints) == 3
             and rolling in dynamics.constraints and transmission in dynamics.constraints):
         return JointedStepper(dynamics, dt, rolling, rider, transmission)
+    if (name == "fast" and rider is None and isinstance(rolling.road, FlatRoad)
+            and rolling.compiled is None and dynamics.reads is None and not dynamics.springs
+            and rolling in dynamics.constraints
+            and len(dynamics.constraints) == 1 + (transmission in dynamics.constraints)):
+        return RollingStepper(dynamics, dt, rolling,
+                              transmission if transmission in dynamics.constraints else None)
     return STEPPER_CLASSES[name](dynamics, dt)
