@@ -26,6 +26,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from ..core.errors import ModelError
+
 
 EXACT_MASS = 1e-12
 """Largest difference from DART's mass matrix, relative to its largest entry, for which the
@@ -61,7 +63,8 @@ class BodyReads:
             path = self.dofs[k, :counts[k]].tolist()
             for before, dof in zip(path[:-1], path[1:]):
                 if not before < dof or self.parents[dof] not in (-1, before):
-                    raise ValueError(f"dof {dof} of body node {k} has two predecessors")
+                    raise ModelError(f"dof {dof} of body node {k} has two predecessors: the "
+                                     "skeleton is not a tree", field="skeleton", value=dof)
                 self.parents[dof] = before
         self.reads = [(k, node, counts[k]) for k, node in enumerate(self.nodes)]
         self.poses = np.zeros((len(self.nodes), 4, 4))

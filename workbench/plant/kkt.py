@@ -12,6 +12,8 @@ against a few and about 20 us here, with the right-hand side (four numpy calls b
 included. The result differs from ``dgesv``'s by rounding (~1e-14 relative on these
 systems). ``lu_solve_in_place`` (Gaussian elimination with partial pivoting, Golub and Van
 Loan, Matrix Computations, 4th ed., algorithm 3.4.1) is the general small solve.
+``solve_tree_velocity_step`` solves the same system with M factored along the kinematic tree
+(M = L^T L, Featherstone §6.5), for the jointed rider's many-body tree (29 dofs, 25 rows).
 """
 
 from __future__ import annotations
