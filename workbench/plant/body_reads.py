@@ -26,6 +26,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from ..core.errors import ModelError
+
 
 EXACT_MASS = 1e-12
 """Largest difference from DART's mass matrix, relative to its largest entry, for which the
@@ -53,6 +55,17 @@ class BodyReads:
         for k, node in enumerate(self.nodes):
             self.dofs[k, :counts[k]] = [node.getDependentGenCoordIndex(i)
                                         for i in range(counts[k])]
+        self.parents = np.full(skeleton.getNumDofs(), -1, dtype=np.int64)
+        """Each dof's predecessor on its path from the root (-1 at the root), from the nodes'
+        dependent dofs: the kinematic tree over which M factors without fill-in
+        (``kkt.solve_tree_velocity_step``)."""
+        for k in range(len(self.nodes)):
+            path = self.dofs[k, :counts[k]].tolist()
+            for before, dof in zip(path[:-1], path[1:]):
+                if not before < dof or self.parents[dof] not in (-1, before):
+                    raise ModelError(f"dof {dof} of body node {k} has two predecessors: the "
+                                     "skeleton is not a tree", field="skeleton", value=dof)
+                self.parents[dof] = before
         self.reads = [(k, node, counts[k]) for k, node in enumerate(self.nodes)]
         self.poses = np.zeros((len(self.nodes), 4, 4))
         self.jacobians = np.zeros((len(self.nodes), 6, max(counts)))
@@ -84,12 +97,13 @@ class BodyReads:
             self.stamp = stamp
 
     def read(self) -> None:
-        """Read every node's pose and Jacobian at the skeleton's state (``compiled``'s where
-        given)."""
-        poses, jacobians, world = self.poses, self.jacobians, self.world
+        """Read every node's pose and Jacobian at the skeleton's state (``compiled``'s
+        arrays where given: ``poses`` and ``jacobians`` are then those of the state, not
+        copies; read them after ``fresh()``, do not keep them)."""
         if self.compiled is not None:
-            poses[:], jacobians[:] = self.compiled()
+            self.poses, self.jacobians = self.compiled()
             return
+        poses, jacobians, world = self.poses, self.jacobians, self.world
         for k, node, count in self.reads:
             poses[k] = node.getTransform().matrix()
             jacobians[k, :, :count] = node.getJacobian(world)
@@ -116,19 +130,21 @@ def assemble_mass_matrix(poses: NDArray[np.float64], jacobians: NDArray[np.float
     for i in range(n):
         for j in range(n):
             mass[i, j] = 0.0
+    rotated = np.empty((3, 3))
+    world_inertia = np.empty((3, 3))
     for k in range(poses.shape[0]):
         pose, jac, count, m = poses[k], jacobians[k], counts[k], masses[k]
         c0 = pose[0, 0] * centres[k, 0] + pose[0, 1] * centres[k, 1] + pose[0, 2] * centres[k, 2]
         c1 = pose[1, 0] * centres[k, 0] + pose[1, 1] * centres[k, 1] + pose[1, 2] * centres[k, 2]
         c2 = pose[2, 0] * centres[k, 0] + pose[2, 1] * centres[k, 1] + pose[2, 2] * centres[k, 2]
-        world_inertia = np.zeros((3, 3))
+        for a in range(3):  # R I_b, then (R I_b) R^T: I = R I_b R^T in world axes
+            for q in range(3):
+                rotated[a, q] = (pose[a, 0] * inertias[k, 0, q] + pose[a, 1] * inertias[k, 1, q]
+                                 + pose[a, 2] * inertias[k, 2, q])
         for a in range(3):
             for b in range(3):
-                total = 0.0
-                for p in range(3):
-                    for q in range(3):
-                        total += pose[a, p] * inertias[k, p, q] * pose[b, q]
-                world_inertia[a, b] = total
+                world_inertia[a, b] = (rotated[a, 0] * pose[b, 0] + rotated[a, 1] * pose[b, 1]
+                                       + rotated[a, 2] * pose[b, 2])
         for c in range(count):
             w0, w1, w2 = jac[0, c], jac[1, c], jac[2, c]
             work[0, c] = jac[3, c] - (c1 * w2 - c2 * w1)

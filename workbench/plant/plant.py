@@ -51,7 +51,7 @@ from .rotations import (euler_rate_matrix, rotation_vector_rate, rotation_vector
                         rotation_yaw_roll_pitch, yaw_roll_pitch)
 from .skeleton import PlantSkeleton, build_skeleton
 from .state import PlantState
-from .steppers import STEPPER_CLASSES, AccurateStepper, FastStepper
+from .steppers import AccurateStepper, FastStepper, build_stepper
 
 __all__ = ["BAUMGARTE_RATE", "CONTACTS", "DRIFT_LIMIT", "FALL_ROLL", "FLEX_DOFS", "LOAD_PHASES",
            "STEPPERS", "TYRE_PENETRATION_LIMIT", "WHEELS", "BicyclePlant", "Load",
@@ -150,7 +150,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self._wheel_rows = np.array([self._node_index[f"{w}_wheel"] for w in WHEELS],
                                     dtype=np.int64)
         self._wheel_radii = np.array([self.wheel_radius[w] for w in WHEELS])
-        compiled_reads = ((lambda: (self._all_poses(), self._all_jacobians()))
+        compiled_reads = ((lambda: self._reads()[:2])
                           if self.chain.exact else None)
         # The rolling rows need only the wheels' Jacobians: the whole compiled read pays
         # for itself where the jointed rider's body reads make it anyway.
@@ -180,8 +180,9 @@ class BicyclePlant(PlantForces, PlantReadouts):
                                       self.constraints,
                                       RollingContacts.n_rows if self.contact == "rolling"
                                       else 0, self.body_reads)
-        self.integrator: FastStepper | AccurateStepper = STEPPER_CLASSES[self.stepper](
-            self.dynamics, self.dt)
+        self.dynamics.positions, self.dynamics.velocities = self.positions, self.velocities
+        self.integrator: FastStepper | AccurateStepper = build_stepper(
+            self.stepper, self.dynamics, self.dt, self.rolling, self.rider, self.transmission)
         """The stepper object (``steppers.py``) named by ``stepper``."""
         self._tau = self.dynamics.tau
         self._wrenches = PendingWrenches(self._tau)
