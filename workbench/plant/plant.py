@@ -150,8 +150,7 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self._wheel_rows = np.array([self._node_index[f"{w}_wheel"] for w in WHEELS],
                                     dtype=np.int64)
         self._wheel_radii = np.array([self.wheel_radius[w] for w in WHEELS])
-        compiled_reads = ((lambda: self._reads()[:2])
-                          if self.chain.exact else None)
+        compiled_reads = (lambda: self._reads()[:2]) if self.chain.exact else None
         # The rolling rows need only the wheels' Jacobians: the whole compiled read pays
         # for itself where the jointed rider's body reads make it anyway.
         self.rolling = RollingContacts(self.skeleton, self.wheel_nodes, self.wheel_radius,
@@ -166,11 +165,10 @@ class BicyclePlant(PlantForces, PlantReadouts):
         self.body_reads: BodyReads | None = None
         """Every body node's pose and Jacobian read once a state, with the mass matrix from
         them (``body_reads``): for the jointed rider, whose rows read most nodes anyway."""
+        self.rider: RiderConstraints | None = None
         if options.rider_joints:
             self.body_reads = BodyReads(self.skeleton, lambda: self._version,
                                         compiled_reads)
-        self.rider: RiderConstraints | None = None
-        if options.rider_joints:
             self.rider = RiderConstraints(self, hold_lean=options.hold_lean)
         self.constraints: list[Constraint] = [c for c in (
             self.rolling if self.contact == "rolling" else None, self.transmission,
