@@ -48,8 +48,9 @@ from ..loads.tyre_kernel import (
 )
 from ..plant.chain_poses import state_reads
 from ..plant.course_kernel import course_contact, course_height, course_slope
-from .track_search import nearest_segment
-from .turn_blend import follower_torque, interp_forward
+from .braking_kernel import corner_braking
+from .track_search import interp_nodes, project_window
+from .turn_blend import follower_torque
 
 (F_AXES, F_OFFSETS, F_CHILD_INVERSES, F_CHILDREN, F_MASSES, F_CENTRES, F_RADII,
  F_TYRE_PARAMETERS, F_SLIP_MASSES, F_STATIC_LOADS, F_PREVIEW, F_TRACK_X, F_TRACK_Y,
@@ -116,51 +117,6 @@ def _view3(buffer: NDArray, layout: NDArray[np.int64], slot: int) -> NDArray:
 
 
 @njit(cache=True)
-def _interp_floats(xp: NDArray[np.float64], fp: NDArray[np.float64], x: float) -> float:
-    """``track.interp_floats`` (numpy.interp's arithmetic for one x; ``bisect_right``)."""
-    n = xp.shape[0]
-    if x >= xp[n - 1]:
-        return fp[n - 1]
-    if x <= xp[0]:
-        return fp[0]
-    if math.isnan(x):
-        return x
-    j = _node_below(xp, x)  # x > xp[0] here, so bisect_right - 1 itself
-    if x == xp[j]:
-        return fp[j]
-    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
-    return slope * (x - xp[j]) + fp[j]
-
-
-@njit(cache=True)
-def _node_below(xp: NDArray[np.float64], x: float) -> int:
-    """The node j with xp[j] <= x < xp[j + 1] (``bisect_right`` - 1), 0 below the first."""
-    lo, hi = 0, xp.shape[0]
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if x < xp[mid]:
-            hi = mid
-        else:
-            lo = mid + 1
-    return max(lo - 1, 0)
-
-
-@njit(cache=True)
-def _project(x: float, y: float, last: int, xs: NDArray[np.float64], ys: NDArray[np.float64],
-             segment_x: NDArray[np.float64], segment_y: NDArray[np.float64],
-             length2: NDArray[np.float64]) -> tuple[int, float, float, float]:
-    """``Track.project``'s window search: (segment i, t, x - x_i, y - y_i)."""
-    n = segment_x.shape[0]
-    lo, hi = max(last - 20, 0), min(last + 40, n)
-    _, i, t, rel_x, rel_y = nearest_segment(x, y, xs, ys, segment_x, segment_y, length2, lo,
-                                            hi - 1)
-    if not (lo < i < hi - 1 or (lo == 0 and hi == n) or i == 0 or i == n - 1):
-        _, i, t, rel_x, rel_y = nearest_segment(x, y, xs, ys, segment_x, segment_y, length2,
-                                                0, n - 1)
-    return i, t, rel_x, rel_y
-
-
-@njit(cache=True)
 def _bracket(nodes: NDArray[np.float64], value: float) -> tuple[int, int, float]:
     """``TurnFollower._bracket``: the nodes about ``value`` (clamped) and the upper's
     weight (``bisect_left``)."""
@@ -209,62 +165,6 @@ def _add_wrench(tau: NDArray[np.float64], jacobian: NDArray[np.float64],
 
 
 @njit(cache=True)
-def _corner_braking(x: float, y: float, speed: float, qd: NDArray[np.float64],
-                    tau: NDArray[np.float64], joint_power: float, fdata: NDArray[np.float64],
-                    idata: NDArray[np.int64], layout: NDArray[np.int64],
-                    s: NDArray[np.float64], constants: NDArray[np.float64],
-                    indices: NDArray[np.int64]) -> float:
-    """``CornerBraking.apply``: the track point again (``Track.project``), the speed limit
-    sqrt(min over the next metres d of a / max(|kappa(s + d)|, 1e-9) + 2 b max(d - v t, 0))
-    (``limit_at``), the braking force min(m k (v - v_lim), m b_max) over it shared 60/40
-    front/rear as hub torques -F_i r tanh(omega / 0.5), and the coasting flag; returns the
-    joint power with the brakes'."""
-    xs, distances = _view1(fdata, layout, F_TRACK_X), _view1(fdata, layout, F_TRACK_DISTANCE)
-    length2 = _view1(fdata, layout, F_LENGTH2)
-    i, fraction, _, _ = _project(
-        x, y, int(s[S_SEGMENT]), xs, _view1(fdata, layout, F_TRACK_Y),
-        _view1(fdata, layout, F_SEGMENT_X), _view1(fdata, layout, F_SEGMENT_Y), length2)
-    s[S_SEGMENT] = i
-    distance = distances[i] + fraction * (distances[i + 1] - distances[i])
-    curvatures = _view1(fdata, layout, F_TRACK_CURVATURE)
-    deceleration = constants[DECELERATION]
-    lead = speed * constants[LEAD_TIME]
-    reach = speed ** constants[TWO] / (2.0 * deceleration) + lead + 10.0
-    planned = 2.0 * deceleration
-    least = np.inf
-    j = _node_below(distances, distance)
-    for step in range(int(math.ceil(reach)) if reach > 0.0 else 0):
-        ahead = float(step)
-        value, j = interp_forward(distances, curvatures, distance + ahead, j)
-        curvature = abs(value)
-        bend = constants[LATERAL_LIMIT] / (curvature if curvature > 1e-9 else 1e-9)
-        gap = ahead - lead
-        value = bend + planned * (gap if gap > 0.0 else 0.0)
-        if value < least:
-            least = value
-    limit = math.sqrt(least)
-    s[S_SPEED_LIMIT] = limit
-    excess = speed - limit
-    mass = constants[TOTAL_MASS]
-    force = 0.0
-    if excess > 0.0:
-        force = mass * constants[BRAKE_GAIN] * excess
-        cap = mass * constants[MAX_DECELERATION]
-        force = cap if cap < force else force
-    s[S_BRAKING_FORCE] = force
-    s[S_COASTING] = 1.0 if excess > 0.0 else 0.0
-    if force > 0.0:
-        radii = _view1(fdata, layout, F_RADII)
-        share = constants[FRONT_SHARE]
-        for hub, part, radius in ((indices[FRONT_HUB], share, radii[1]),
-                                  (indices[REAR_HUB], 1.0 - share, radii[0])):
-            torque = -(part * force * radius) * math.tanh(qd[hub] / 0.5)
-            tau[hub] += torque
-            joint_power += torque * qd[hub]
-    return joint_power
-
-
-@njit(cache=True)
 def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.float64],
              fdata: NDArray[np.float64], idata: NDArray[np.int64],
              work: NDArray[np.float64], layout: NDArray[np.int64],
@@ -310,15 +210,15 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     x, y = contacts[0, 0], contacts[0, 1]
     xs, distances = _view1(fdata, layout, F_TRACK_X), _view1(fdata, layout, F_TRACK_DISTANCE)
     length2 = _view1(fdata, layout, F_LENGTH2)
-    i, fraction, rel_x, rel_y = _project(
+    i, fraction, rel_x, rel_y = project_window(
         x, y, int(s[S_SEGMENT]), xs, _view1(fdata, layout, F_TRACK_Y),
         _view1(fdata, layout, F_SEGMENT_X), _view1(fdata, layout, F_SEGMENT_Y), length2)
     seg_x = _view1(fdata, layout, F_SEGMENT_X)[i]
     seg_y = _view1(fdata, layout, F_SEGMENT_Y)[i]
     lateral = (seg_x * rel_y - seg_y * rel_x) / math.sqrt(length2[i])
     distance = distances[i] + fraction * (distances[i + 1] - distances[i])
-    heading = _interp_floats(distances, _view1(fdata, layout, F_TRACK_HEADING), distance)
-    curvature = _interp_floats(distances, _view1(fdata, layout, F_TRACK_CURVATURE), distance)
+    heading = interp_nodes(distances, _view1(fdata, layout, F_TRACK_HEADING), distance)
+    curvature = interp_nodes(distances, _view1(fdata, layout, F_TRACK_CURVATURE), distance)
     frame = indices[REAR_FRAME]
     fx, fy = poses[frame, 0, 0], poses[frame, 1, 0]
     norm = math.sqrt(fx * fx + fy * fy)
@@ -433,8 +333,12 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     tau[indices[STEER]] += steer
     joint_power += steer * qd[indices[STEER]]
     if indices[BRAKING]:
-        joint_power = _corner_braking(x, y, speed, qd, tau, joint_power, fdata, idata, layout,
-                                      s, constants, indices)
+        joint_power, i, s[S_SPEED_LIMIT], s[S_BRAKING_FORCE], s[S_COASTING] = corner_braking(
+            x, y, speed, i, qd, tau, joint_power, xs, _view1(fdata, layout, F_TRACK_Y),
+            _view1(fdata, layout, F_SEGMENT_X), _view1(fdata, layout, F_SEGMENT_Y), length2,
+            distances, _view1(fdata, layout, F_TRACK_CURVATURE), radii, constants[TWO:],
+            indices[FRONT_HUB], hub)
+        s[S_SEGMENT] = i
     # The tyres (``TyreContactLoad.apply_for``) on this step's hub torques.
     spin = _view1(work, layout, W_SPIN)
     spin[0] = tau[hub]
