@@ -48,6 +48,7 @@ from ..loads.tyre_kernel import (
 )
 from ..plant.chain_poses import state_reads
 from ..plant.course_kernel import course_contact, course_height, course_slope
+from .balance_kernel import SERVO, steering_torque
 from .braking_kernel import corner_braking
 from .track_search import interp_nodes, project_window
 from .turn_blend import follower_torque
@@ -55,13 +56,15 @@ from .turn_blend import follower_torque
 (F_AXES, F_OFFSETS, F_CHILD_INVERSES, F_CHILDREN, F_MASSES, F_CENTRES, F_RADII,
  F_TYRE_PARAMETERS, F_SLIP_MASSES, F_STATIC_LOADS, F_PREVIEW, F_TRACK_X, F_TRACK_Y,
  F_SEGMENT_X, F_SEGMENT_Y, F_LENGTH2, F_TRACK_DISTANCE, F_TRACK_HEADING, F_TRACK_CURVATURE,
- F_SPEED_NODES, F_ACCELERATION_NODES, F_ROAD, F_CONSTANTS,
+ F_SPEED_NODES, F_ACCELERATION_NODES, F_ROAD, F_CONSTANTS, F_BALANCE_SPEEDS,
+ F_BALANCE_GAINS, F_STEERING,
  I_PARENTS, I_KINDS, I_FIRST_DOFS, I_OWNERS, I_NODE_DOFS, I_COUNTS, I_WHEELS,
  I_POSITION_INDEX, I_RATE_INDEX, I_LAGGED, I_INDICES,
  W_POSES, W_JACOBIANS, W_TWISTS, W_CENTRE, W_CONTACTS, W_LAGS, W_SPIN, W_FORCES,
- W_WRENCHES, W_OUTPUTS, W_REDUCED, W_FOLLOWER_LAGS, W_SCALARS) = range(47)
+ W_WRENCHES, W_OUTPUTS, W_REDUCED, W_FOLLOWER_LAGS, W_SCALARS) = range(50)
 """Slots of the layout: F_ in the float constants, I_ in the int constants, W_ in the
-work buffer."""
+work buffer. F_BALANCE_SPEEDS, F_BALANCE_GAINS (4, speeds) and F_STEERING
+(``balance_kernel``'s constants) are the balance's and the step steer's."""
 WORK_SLOTS = range(W_POSES, W_SCALARS + 1)
 
 (DT, ELEVATION, RHO, CDA, COP_HEIGHT, MIN_RATE, INTEGRAL_LIMIT, GRAVITY, SIN_FALL_ROLL,
@@ -72,21 +75,27 @@ library's pow(v, 2.0), which differs from v * v in the last bit for about one sp
 thousand; numba makes v * v of a constant exponent, the library's pow of a variable one.
 ELEVATION is NaN on a course (``plant.course_kernel``); LATERAL_LIMIT to FRONT_SHARE are
 the corner braking's (``CornerBraking``)."""
-STEER, REAR_HUB, FRONT_HUB, CRANK, DRAG_NODE, REAR_FRAME, BRAKING = range(7)
+STEER, REAR_HUB, FRONT_HUB, CRANK, DRAG_NODE, REAR_FRAME, BRAKING, STEERING = range(8)
 """Entries of the I_INDICES slot (CRANK -1 without a crank body, BRAKING 1 with corner
-braking)."""
+braking, STEERING ``FOLLOWER`` or ``balance_kernel.BALANCE`` or ``STEP_STEER``)."""
+FOLLOWER = 0
+"""The turn follower's steering mode."""
 (S_INTEGRAL, S_AERO_DISTANCE, S_AERO_PREVIOUS, S_AERO_HAS_PREVIOUS, S_POWER_DISTANCE,
  S_POWER_PREVIOUS, S_POWER_HAS_PREVIOUS, S_WORK, S_LAST_POWER, S_AERO_FORCE, S_AERO_POWER,
  S_APPARENT_SPEED, S_TYRE_POWER, S_ROLLING_POWER, S_SLIP_POWER, S_VERTICAL_POWER, S_ENERGY,
  S_POINT, S_TORQUE, S_ROLL_REFERENCE, S_SPEED, S_SEGMENT, S_POWER_NOW, S_WIND,
- S_ROAD_SEGMENT, S_COASTING, S_SPEED_LIMIT, S_BRAKING_FORCE, SCALARS) = (
+ S_ROAD_SEGMENT, S_COASTING, S_SPEED_LIMIT, S_BRAKING_FORCE, S_TIME, S_PHASE,
+ S_SERVO_TORQUE, SCALARS) = (
     0, 1, 2, 5, 6, 7, 9, 10, 11, 12, 15, 16, 17, 18, 19, 20, 21, 28, 32, 33, 34, 35, 36, 37,
-    40, 41, 42, 43, 44)
+    40, 41, 42, 43, 44, 45, 46, 47)
 """Entries of the W_SCALARS slot: S_AERO_PREVIOUS (x, y, z), S_POWER_PREVIOUS (x, y),
 S_AERO_FORCE (3), S_ENERGY (7: ``EnergyAccount``'s work_in, control_work, aero_work,
 tyre_work, rolling_work, slip_work, vertical_work), S_POINT (4: the track point's distance,
 lateral offset, heading, curvature), S_WIND (3), S_ROAD_SEGMENT (the course road's search
-start), S_COASTING (1.0 while braking: no drive); SCALARS entries in all."""
+start), S_COASTING (1.0 while braking: no drive), S_TORQUE the steering's (the
+balance's with a step steer), S_ROLL_REFERENCE the balance's (an input without the
+follower), S_TIME the plant's at the step's start, S_PHASE the step steer's phase,
+S_SERVO_TORQUE its servo's torque; SCALARS entries in all."""
 CHECK, GIVEN, CHECK_ONLY = 1, 2, 4
 """Flags of ``rig_step``: check the state first; use the weights of ``blend`` row 2
 instead of the held bracket's; only check (no step)."""
@@ -206,50 +215,52 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     if flags & CHECK_ONLY:
         return OK
     dt = constants[DT]
-    # The follower's track point and schedule (nothing moves before the bracket is known).
     x, y = contacts[0, 0], contacts[0, 1]
-    xs, distances = _view1(fdata, layout, F_TRACK_X), _view1(fdata, layout, F_TRACK_DISTANCE)
-    length2 = _view1(fdata, layout, F_LENGTH2)
-    i, fraction, rel_x, rel_y = project_window(
-        x, y, int(s[S_SEGMENT]), xs, _view1(fdata, layout, F_TRACK_Y),
-        _view1(fdata, layout, F_SEGMENT_X), _view1(fdata, layout, F_SEGMENT_Y), length2)
-    seg_x = _view1(fdata, layout, F_SEGMENT_X)[i]
-    seg_y = _view1(fdata, layout, F_SEGMENT_Y)[i]
-    lateral = (seg_x * rel_y - seg_y * rel_x) / math.sqrt(length2[i])
-    distance = distances[i] + fraction * (distances[i + 1] - distances[i])
-    heading = interp_nodes(distances, _view1(fdata, layout, F_TRACK_HEADING), distance)
-    curvature = interp_nodes(distances, _view1(fdata, layout, F_TRACK_CURVATURE), distance)
     frame = indices[REAR_FRAME]
     fx, fy = poses[frame, 0, 0], poses[frame, 1, 0]
     norm = math.sqrt(fx * fx + fy * fy)
     speed = qd[3] * (fx / norm) + qd[4] * (fy / norm)
     s[S_SPEED] = speed
-    s[S_POINT + 3] = curvature
+    mode = indices[STEERING]
+    xs, distances = _view1(fdata, layout, F_TRACK_X), _view1(fdata, layout, F_TRACK_DISTANCE)
+    length2 = _view1(fdata, layout, F_LENGTH2)
+    i, lateral, distance, heading = 0, 0.0, 0.0, 0.0
     rows = stack.shape[0]
     weights = np.empty(rows)
-    if flags & GIVEN:
-        weights[:] = blend[2, :rows]
-    else:
-        i0, i1, wi = _bracket(_view1(fdata, layout, F_SPEED_NODES), speed)
-        j0, j1, wj = _bracket(_view1(fdata, layout, F_ACCELERATION_NODES),
-                              speed ** constants[TWO] * curvature / constants[GRAVITY])
-        if not (bracket[0] == 1 and bracket[1] == i0 and bracket[2] == i1
-                and bracket[3] == j0 and bracket[4] == j1
-                and bracket[5] == (wi == 0.0) and bracket[6] == (wi == 1.0)
-                and bracket[7] == (wj == 0.0) and bracket[8] == (wj == 1.0)):
-            road_state[0] = road_start
-            return NEED_BLEND
-        total = 0.0
-        for d in range(rows):
-            a, b = bracket[10 + 2 * d], bracket[11 + 2 * d]
-            raw = (1.0 - wi if a == 0 else wi) * (1.0 - wj if b == 0 else wj)
-            if raw == 0.0:
+    if mode == FOLLOWER:  # its track point and schedule (nothing moves before the bracket)
+        i, fraction, rel_x, rel_y = project_window(
+            x, y, int(s[S_SEGMENT]), xs, _view1(fdata, layout, F_TRACK_Y),
+            _view1(fdata, layout, F_SEGMENT_X), _view1(fdata, layout, F_SEGMENT_Y), length2)
+        seg_x = _view1(fdata, layout, F_SEGMENT_X)[i]
+        seg_y = _view1(fdata, layout, F_SEGMENT_Y)[i]
+        lateral = (seg_x * rel_y - seg_y * rel_x) / math.sqrt(length2[i])
+        distance = distances[i] + fraction * (distances[i + 1] - distances[i])
+        heading = interp_nodes(distances, _view1(fdata, layout, F_TRACK_HEADING), distance)
+        curvature = interp_nodes(distances, _view1(fdata, layout, F_TRACK_CURVATURE), distance)
+        s[S_POINT + 3] = curvature
+        if flags & GIVEN:
+            weights[:] = blend[2, :rows]
+        else:
+            i0, i1, wi = _bracket(_view1(fdata, layout, F_SPEED_NODES), speed)
+            j0, j1, wj = _bracket(_view1(fdata, layout, F_ACCELERATION_NODES),
+                                  speed ** constants[TWO] * curvature / constants[GRAVITY])
+            if not (bracket[0] == 1 and bracket[1] == i0 and bracket[2] == i1
+                    and bracket[3] == j0 and bracket[4] == j1
+                    and bracket[5] == (wi == 0.0) and bracket[6] == (wi == 1.0)
+                    and bracket[7] == (wj == 0.0) and bracket[8] == (wj == 1.0)):
                 road_state[0] = road_start
                 return NEED_BLEND
-            weights[d] = raw
-            total += raw
-        for d in range(rows):
-            weights[d] = weights[d] / total
+            total = 0.0
+            for d in range(rows):
+                a, b = bracket[10 + 2 * d], bracket[11 + 2 * d]
+                raw = (1.0 - wi if a == 0 else wi) * (1.0 - wj if b == 0 else wj)
+                if raw == 0.0:
+                    road_state[0] = road_start
+                    return NEED_BLEND
+                weights[d] = raw
+                total += raw
+            for d in range(rows):
+                weights[d] = weights[d] / total
     # Drag at the centre of pressure, on the drag node (``AerodynamicLoad.apply``).
     node = indices[DRAG_NODE]
     cx, cy, cz = centre[0], centre[1], centre[2] + constants[COP_HEIGHT]
@@ -300,36 +311,47 @@ def rig_step(q: NDArray[np.float64], qd: NDArray[np.float64], tau: NDArray[np.fl
     last_power = drive * rate
     s[S_LAST_POWER] = last_power
     s[S_WORK] += last_power * dt
-    # The turn follower (``TurnFollower.apply``), on the lags of the last step.
-    limit = constants[INTEGRAL_LIMIT]
-    integral = s[S_INTEGRAL] + lateral * dt
-    integral = -limit if -limit > integral else integral
-    integral = limit if limit < integral else integral
-    s[S_INTEGRAL] = integral
-    s[S_POINT], s[S_POINT + 1], s[S_POINT + 2] = distance, lateral, heading
-    s[S_SEGMENT] = i
+    # The steering: the turn follower (``TurnFollower.apply``, on the lags of the last
+    # step), or the balance and the step steer (``balance_kernel``).
     lags = _view2(work, layout, W_LAGS)
-    follower_lags = _view1(work, layout, W_FOLLOWER_LAGS)
-    lagged = _view1(idata, layout, I_LAGGED)
-    for k in range(lagged.shape[0]):
-        follower_lags[2 * k] = lags[lagged[k], 0]
-        follower_lags[2 * k + 1] = lags[lagged[k], 1]
-    height, grade = constants[ELEVATION], 0.0
-    if course:
-        slope_x, slope_y = course_slope(x, y, road, road_state)
-        if not (slope_x == 0.0 and slope_y == 0.0):
-            yaw = math.atan2(-poses[frame, 0, 1], poses[frame, 1, 1])
-            grade = slope_x * math.cos(yaw) + slope_y * math.sin(yaw)
-        height = course_height(x, y, road, road_state)
-    steer, roll_reference = follower_torque(
-        q, qd, _view1(idata, layout, I_POSITION_INDEX), _view1(idata, layout, I_RATE_INDEX),
-        follower_lags, height, grade, heading, lateral, integral, distance,
-        speed, _view1(fdata, layout, F_PREVIEW), distances,
-        _view1(fdata, layout, F_TRACK_CURVATURE), stack, blend[0, :rows], weights,
-        blend[1, :rows], _view1(work, layout, W_REDUCED))
-    if not math.isfinite(steer):
-        return NOT_FINITE
-    s[S_TORQUE], s[S_ROLL_REFERENCE] = steer, roll_reference
+    if mode == FOLLOWER:
+        limit = constants[INTEGRAL_LIMIT]
+        integral = s[S_INTEGRAL] + lateral * dt
+        integral = -limit if -limit > integral else integral
+        integral = limit if limit < integral else integral
+        s[S_INTEGRAL] = integral
+        s[S_POINT], s[S_POINT + 1], s[S_POINT + 2] = distance, lateral, heading
+        s[S_SEGMENT] = i
+        follower_lags = _view1(work, layout, W_FOLLOWER_LAGS)
+        lagged = _view1(idata, layout, I_LAGGED)
+        for k in range(lagged.shape[0]):
+            follower_lags[2 * k] = lags[lagged[k], 0]
+            follower_lags[2 * k + 1] = lags[lagged[k], 1]
+        height, grade = constants[ELEVATION], 0.0
+        if course:
+            slope_x, slope_y = course_slope(x, y, road, road_state)
+            if not (slope_x == 0.0 and slope_y == 0.0):
+                yaw = math.atan2(-poses[frame, 0, 1], poses[frame, 1, 1])
+                grade = slope_x * math.cos(yaw) + slope_y * math.sin(yaw)
+            height = course_height(x, y, road, road_state)
+        steer, roll_reference = follower_torque(
+            q, qd, _view1(idata, layout, I_POSITION_INDEX), _view1(idata, layout, I_RATE_INDEX),
+            follower_lags, height, grade, heading, lateral, integral, distance,
+            speed, _view1(fdata, layout, F_PREVIEW), distances,
+            _view1(fdata, layout, F_TRACK_CURVATURE), stack, blend[0, :rows], weights,
+            blend[1, :rows], _view1(work, layout, W_REDUCED))
+        if not math.isfinite(steer):
+            return NOT_FINITE
+        s[S_TORQUE], s[S_ROLL_REFERENCE] = steer, roll_reference
+    else:
+        steer, phase = steering_torque(
+            mode, s[S_TIME], poses[frame], qd[0:3], speed, q[indices[STEER]],
+            qd[indices[STEER]], s[S_ROLL_REFERENCE], _view1(fdata, layout, F_BALANCE_SPEEDS),
+            _view2(fdata, layout, F_BALANCE_GAINS), _view1(fdata, layout, F_STEERING))
+        if not math.isfinite(steer):
+            return NOT_FINITE
+        s[S_SERVO_TORQUE if phase == SERVO else S_TORQUE] = steer
+        s[S_PHASE] = phase
     tau[indices[STEER]] += steer
     joint_power += steer * qd[indices[STEER]]
     if indices[BRAKING]:

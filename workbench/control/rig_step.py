@@ -34,9 +34,12 @@ from ..plant.contact_kernel import WIDTH
 from ..plant.course_kernel import road_array
 from ..plant.plant import SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT
 from ..plant.road_surface import CourseRoad, FlatRoad
+from ..loads.step_steer import PHASES, StepSteerLoad
+from ..loads.timed import LateralPush
+from . import balance_kernel as b
 from . import rig_kernel as k
 from .braking import FRONT_SHARE, CornerBraking
-from .controllers import PowerInput
+from .controllers import BalanceController, PowerInput
 from .track import TrackPoint
 from .turn_blend import index_array
 from .turn_follower import TurnFollower
@@ -80,12 +83,19 @@ class FusedRigStep:
     """The fused step of a road rig's loads (module docstring); build with ``for_loads``."""
 
     def __init__(self, plant: Any, tyres: TyreContactLoad, aero: AerodynamicLoad,
-                 power: PowerInput, gears: GearShifting | None, follower: TurnFollower,
+                 power: PowerInput, gears: GearShifting | None, steering: Any,
                  braking: CornerBraking | None, meter: Any) -> None:
         self.plant = plant
         self.tyres, self.aero, self.power, self.gears = tyres, aero, power, gears
-        self.follower, self.braking, self.meter = follower, braking, meter
-        self.loads = [load for load in (aero, gears, power, follower, braking, tyres, meter)
+        self.steering, self.braking, self.meter = steering, braking, meter
+        self.follower = steering if type(steering) is TurnFollower else None
+        self.step_steer = steering if type(steering) is StepSteerLoad else None
+        self.balance: BalanceController = (
+            steering.steering if self.step_steer is not None else
+            steering.balance if self.follower is not None else steering)
+        self.mode = (k.FOLLOWER if self.follower is not None else
+                     b.STEP_STEER if self.step_steer is not None else b.BALANCE)
+        self.loads = [load for load in (aero, gears, power, steering, braking, tyres, meter)
                       if load is not None]
         """The plant's loads, in their order, that this step stands for."""
         self._hub = plant.dof["rear_hub"]
@@ -100,16 +110,26 @@ class FusedRigStep:
 
     @classmethod
     def for_loads(cls, plant: Any, *, tyres: Any, aero: Any, power: Any, gears: Any,
-                  follower: Any, braking: Any = None, meter: Any) -> FusedRigStep | None:
+                  follower: Any, braking: Any = None, meter: Any,
+                  steering: Any = None) -> FusedRigStep | None:
         """The fused step of these loads on ``plant``, or None where ``rig_kernel`` does not
         cover them (module docstring): a flat road or a course's, a tyre plant stepped by
         the fast stepper with no springs, no constraint but the crank's transmission
         (``BicyclePlant.step_driven``) and compiled poses, exactly these
         kinds (``braking`` a ``CornerBraking`` of the follower's track and this power, or
-        None), the drag on a body whose node moves neither wheel's spin."""
+        None), the drag on a body whose node moves neither wheel's spin. The steering is
+        the turn follower, or without one (``follower`` None) ``steering``: the upright
+        balance (a ``BalanceController``) or a step steer handing the steer from a balance
+        back to the same one (``StepSteerLoad``)."""
         integrator = getattr(plant, "integrator", None)
+        if follower is not None:
+            steering = follower
+        balance = steering.steering if type(steering) is StepSteerLoad else steering
         if not (type(tyres) is TyreContactLoad and type(aero) is AerodynamicLoad
-                and type(power) is PowerInput and type(follower) is TurnFollower
+                and type(power) is PowerInput
+                and (type(steering) is TurnFollower and steering.tyre_load is tyres
+                     or type(balance) is BalanceController and braking is None
+                     and (balance is steering or steering.release is balance))
                 and (gears is None or type(gears) is GearShifting) and meter is not None
                 and getattr(plant, "contact", None) == "tyre"
                 and type(getattr(plant, "road", None)) in (FlatRoad, CourseRoad)
@@ -119,7 +139,7 @@ class FusedRigStep:
                                          and braking.power is power))
                 and getattr(integrator, "name", None) == "fast"
                 and all(c is plant.transmission for c in getattr(plant, "constraints", [0]))
-                and not getattr(plant, "springs", True) and follower.tyre_load is tyres):
+                and not getattr(plant, "springs", True)):
             return None
         node = plant.built.body_node.get(aero.carrier(plant))
         spins = {plant.dof["rear_hub"], plant.dof["front_hub"]}
@@ -127,13 +147,22 @@ class FusedRigStep:
             spins.add(plant.dof["crank"])
         if node is None or spins & set(_node_dofs(plant, node)):
             return None
-        fused = cls(plant, tyres, aero, power, gears, follower, braking, meter)
+        fused = cls(plant, tyres, aero, power, gears, steering, braking, meter)
         return fused if fused.applies() else None
 
-    def applies(self) -> bool:
+    def applies(self, n: int = 1) -> bool:
         """Whether the plant carries exactly ``loads`` (in their order) with a steady wind
-        and power, so that ``step`` stands for them."""
-        loads = self.plant.loads
+        and power, so that ``step(n)`` stands for them: besides them only pushes
+        (``LateralPush``) idle in the next ``n`` steps, ended or starting more than ``n``
+        steps ahead (a push at work hands the rig to the loads while it lasts)."""
+        plant = self.plant
+        loads = plant.loads
+        if len(loads) != len(self.loads):
+            time, dt = plant.time, plant.dt
+            loads = [load for load in loads if not (
+                type(load) is LateralPush
+                and (time >= load.window.start_s + load.window.duration_s - 0.5 * dt
+                     or time + (n + 1) * dt < load.window.start_s - 0.5 * dt))]
         wind = self.aero.wind
         return (len(loads) == len(self.loads)
                 and all(a is b for a, b in zip(loads, self.loads))
@@ -143,7 +172,7 @@ class FusedRigStep:
     # -- the buffers ---------------------------------------------------------------------
     def _build(self) -> RigData:
         plant, follower, tyres = self.plant, self.follower, self.tyres
-        chain, track, lin = plant.chain, follower.track, follower.linearisation
+        chain = plant.chain
         _, _, parameters, radii, slip_masses, static_loads, *_ = tyres.kernel_arrays(plant)
         self._built_for = self._parameters()
         nodes = {name: record.node.getIndexInSkeleton()
@@ -160,46 +189,79 @@ class FusedRigStep:
             k.F_CHILD_INVERSES: chain.child_inverses, k.F_CHILDREN: chain.children,
             k.F_MASSES: chain.masses, k.F_CENTRES: chain.centres, k.F_RADII: radii,
             k.F_TYRE_PARAMETERS: parameters, k.F_SLIP_MASSES: slip_masses,
-            k.F_STATIC_LOADS: static_loads, k.F_PREVIEW: follower.preview_times,
-            k.F_TRACK_X: track.x, k.F_TRACK_Y: track.y, k.F_SEGMENT_X: track.segment[:, 0],
-            k.F_SEGMENT_Y: track.segment[:, 1], k.F_LENGTH2: track.segment_length2,
-            k.F_TRACK_DISTANCE: track.distance, k.F_TRACK_HEADING: track.heading,
-            k.F_TRACK_CURVATURE: track.curvature, k.F_SPEED_NODES: follower.speeds,
-            k.F_ACCELERATION_NODES: follower.accelerations,
+            k.F_STATIC_LOADS: static_loads, **self._follower_floats(),
             k.F_ROAD: road_array(road) if course else np.zeros((8, 1)),
             k.F_CONSTANTS: np.array([
                 plant.dt, math.nan if course else road.elevation, self.aero.rho,
                 self.aero.cda, self.aero.cop_height, self.power.min_rate,
-                follower.integral_limit, follower.gravity, SIN_FALL_ROLL,
-                TYRE_PENETRATION_LIMIT, 2.0, *brakes, plant.total_mass, FRONT_SHARE])}
+                follower.integral_limit if follower is not None else 0.0,
+                follower.gravity if follower is not None else 0.0, SIN_FALL_ROLL,
+                TYRE_PENETRATION_LIMIT, 2.0, *brakes, plant.total_mass, FRONT_SHARE]),
+            **self._balance_floats()}
+        lin = follower.linearisation if follower is not None else None
         ints = {
             k.I_PARENTS: chain.parents, k.I_KINDS: chain.kinds,
             k.I_FIRST_DOFS: chain.first_dofs, k.I_OWNERS: chain.owners,
             k.I_NODE_DOFS: chain.dofs, k.I_COUNTS: chain.counts, k.I_WHEELS: wheels,
-            k.I_POSITION_INDEX: index_array(plant.dof, lin.position_joints),
-            k.I_RATE_INDEX: index_array(plant.dof, lin.rate_joints),
-            k.I_LAGGED: np.array([WHEELS.index(w) for w in lin.lin.lagged], dtype=np.int64),
+            k.I_POSITION_INDEX: index_array(plant.dof, lin.position_joints if lin else ()),
+            k.I_RATE_INDEX: index_array(plant.dof, lin.rate_joints if lin else ()),
+            k.I_LAGGED: np.array([WHEELS.index(w) for w in lin.lin.lagged] if lin else [],
+                                 dtype=np.int64),
             k.I_INDICES: np.array([plant.dof["steer"], plant.dof["rear_hub"],
                                    plant.dof["front_hub"], crank,
                                    nodes[plant.built.body_node[self.aero.carrier(plant)]],
-                                   nodes["rear_frame"], braking is not None],
+                                   nodes["rear_frame"], braking is not None, self.mode],
                                   dtype=np.int64)}
         count, width = chain.parents.size, chain.dofs.shape[1]
         work = {k.W_POSES: (count, 4, 4), k.W_JACOBIANS: (count, 6, width),
                 k.W_TWISTS: (count, 6), k.W_CENTRE: (3,), k.W_CONTACTS: (2, WIDTH),
                 k.W_LAGS: (2, 2), k.W_SPIN: (2,), k.W_FORCES: (2, len(FORCE_FIELDS)), k.W_WRENCHES: (2, 6),
-                k.W_OUTPUTS: (2, 6), k.W_REDUCED: (lin.size,),
-                k.W_FOLLOWER_LAGS: (2 * len(lin.lin.lagged),),
+                k.W_OUTPUTS: (2, 6), k.W_REDUCED: (lin.size if lin else 0,),
+                k.W_FOLLOWER_LAGS: (2 * len(lin.lin.lagged) if lin else 0,),
                 k.W_SCALARS: (k.SCALARS,)}
         return RigData(floats, ints, work)
+
+    def _follower_floats(self) -> dict[int, NDArray[np.float64]]:
+        """The follower's track, previews and schedule nodes (one zero each without it)."""
+        follower = self.follower
+        slots = (k.F_PREVIEW, k.F_TRACK_X, k.F_TRACK_Y, k.F_SEGMENT_X, k.F_SEGMENT_Y,
+                 k.F_LENGTH2, k.F_TRACK_DISTANCE, k.F_TRACK_HEADING, k.F_TRACK_CURVATURE,
+                 k.F_SPEED_NODES, k.F_ACCELERATION_NODES)
+        if follower is None:
+            return {slot: np.zeros(1) for slot in slots}
+        track = follower.track
+        return dict(zip(slots, (
+            follower.preview_times, track.x, track.y, track.segment[:, 0],
+            track.segment[:, 1], track.segment_length2, track.distance, track.heading,
+            track.curvature, follower.speeds, follower.accelerations)))
+
+    def _balance_floats(self) -> dict[int, NDArray[np.float64]]:
+        """The balance's design speeds, gains (4, speeds) and linear model, the step's
+        timing (``balance_kernel``; one zero each with the follower)."""
+        if self.follower is not None:
+            return {k.F_BALANCE_SPEEDS: np.zeros(1), k.F_BALANCE_GAINS: np.zeros((4, 1)),
+                    k.F_STEERING: np.zeros(b.END + 1)}
+        balance, step = self.balance, self.step_steer
+        m = balance.matrices
+        timing = (0.0,) * 4 if step is None else (step.servo.start, step.servo.angle,
+                                                   step.servo.rise, step.end)
+        constants = np.array([2.0, m.g, *np.ravel(m.K0), *np.ravel(m.K2), *timing],
+                             dtype=float)
+        return {k.F_BALANCE_SPEEDS: np.array(balance.speeds, dtype=float),
+                k.F_BALANCE_GAINS: np.ascontiguousarray(balance.gain_table.T),
+                k.F_STEERING: constants}
 
     def _parameters(self) -> tuple[Any, ...]:
         """What the constant buffers are built from (the loads' parameters, the plant's
         road and step, the follower's track), to rebuild them when one changes."""
         aero, braking, follower = self.aero, self.braking, self.follower
+        step = self.step_steer
         return (self.tyres.parameters["rear"], self.tyres.parameters["front"],
                 self.plant.road, self.plant.dt, aero.rho, aero.cda, aero.cop_height,
-                aero.body, self.power.min_rate, follower.track, follower.integral_limit,
+                aero.body, self.power.min_rate,
+                (follower.track, follower.integral_limit) if follower is not None else None,
+                (step.servo.start, step.servo.angle, step.servo.rise, step.end)
+                if step is not None else None,
                 None if braking is None else (braking.lateral_limit, braking.deceleration,
                                               braking.max_deceleration, braking.gain,
                                               braking.lead_time))
@@ -216,8 +278,16 @@ class FusedRigStep:
         for row, wheel in enumerate(WHEELS):
             state = tyres.states[wheel]
             lags[row] = (state.slip_force, state.slip_aligning_moment)
-        s[k.S_INTEGRAL] = self.follower.integral
-        s[k.S_SEGMENT] = self.follower.track.last_segment
+        follower, balance, step = self.follower, self.balance, self.step_steer
+        if follower is not None:
+            s[k.S_INTEGRAL] = follower.integral
+            s[k.S_SEGMENT] = follower.track.last_segment
+        else:
+            s[k.S_ROLL_REFERENCE] = balance.roll_reference
+            s[k.S_TORQUE] = balance.last_torque
+        if step is not None:
+            s[k.S_PHASE] = PHASES.index(step.step_phase)
+            s[k.S_SERVO_TORQUE] = step.servo.torque
         s[k.S_AERO_DISTANCE] = aero.distance
         previous = aero.previous_point
         s[k.S_AERO_HAS_PREVIOUS] = previous is not None
@@ -254,11 +324,16 @@ class FusedRigStep:
         power.distance, power.work = s[k.S_POWER_DISTANCE], s[k.S_WORK]
         power.previous_position = tuple(s[k.S_POWER_PREVIOUS:k.S_POWER_PREVIOUS + 2])
         power.last_power = s[k.S_LAST_POWER]
-        follower.integral = s[k.S_INTEGRAL]
-        follower.track.last_segment = int(s[k.S_SEGMENT])
-        follower.last = TrackPoint(*s[k.S_POINT:k.S_POINT + 4])
-        follower.balance.roll_reference = s[k.S_ROLL_REFERENCE]
-        follower.balance.last_torque = s[k.S_TORQUE]
+        if follower is not None:
+            follower.integral = s[k.S_INTEGRAL]
+            follower.track.last_segment = int(s[k.S_SEGMENT])
+            follower.last = TrackPoint(*s[k.S_POINT:k.S_POINT + 4])
+            follower.balance.roll_reference = s[k.S_ROLL_REFERENCE]
+        self.balance.last_torque = s[k.S_TORQUE]
+        step = self.step_steer
+        if step is not None:
+            step.step_phase = PHASES[int(s[k.S_PHASE])]
+            step.servo.torque = s[k.S_SERVO_TORQUE]
         power.coasting = s[k.S_COASTING] != 0.0
         if self.braking is not None:
             self.braking.speed_limit = s[k.S_SPEED_LIMIT]
@@ -291,6 +366,8 @@ class FusedRigStep:
         if self.gears is not None and q is not self._fed:
             self.gears.shift_for(plant, float(qd[self._hub]))
             self._fed = q
+        if self.step_steer is not None:
+            data.views[k.W_SCALARS][k.S_TIME] = plant.time
         flags = k.CHECK if check else 0
         for attempt in range(3):
             code = k.rig_step(q, qd, tau, data.fdata, data.idata, data.work, data.layout,

@@ -52,10 +52,10 @@ class Simulation:
 
     ``plant_factory`` replaces ``workbench.plant.build_plant`` (same signature), e.g. by a
     stand-in plant in the GUI's tests. A road rig whose loads the compiled step knows
-    (``workbench.control.rig_step``: tyres, drag, power, gears, turn follower and meter on a
-    flat road) is stepped by it, one compiled call a step (``fused``), unless
-    ``fused_step`` is False; any other rig, and this one once its loads change, load by
-    load (``plant.step``)."""
+    (``workbench.control.rig_step``: tyres, drag, power, gears, the turn follower or the
+    upright balance or a step steer, and the meter) is stepped by it, one compiled call a
+    step (``fused``), unless ``fused_step`` is False; any other rig, and this one once its
+    loads change or while a push acts, load by load (``plant.step``)."""
 
     def __init__(self, scenario: Scenario, *, plant_factory: PlantFactory | None = None,
                  progress: bool = False, fused_step: bool = True) -> None:
@@ -84,7 +84,8 @@ class Simulation:
         if fused_step and self.meter is not None:
             self.fused = FusedRigStep.for_loads(
                 self.plant, tyres=rig.tyres, aero=rig.aero, power=rig.power, gears=rig.gears,
-                follower=rig.follower, braking=next(iter(rig.extra), None), meter=self.meter)
+                follower=rig.follower, braking=next(iter(rig.extra), None), meter=self.meter,
+                steering=rig.steering)
         finish = scenario.finish_m
         self.bar = tqdm(total=round(finish if finish is not None else scenario.time_limit),
                         unit="m" if finish is not None else "s", leave=False,
@@ -119,7 +120,7 @@ class Simulation:
         n = max(1, min(int(n), self.total_steps - self.steps_done))
         plant = self.plant
         fused = self.fused
-        if fused is not None and fused.applies():
+        if fused is not None and fused.applies(n):
             fused.step(n)
         else:
             plant.step(n)
