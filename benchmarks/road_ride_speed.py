@@ -12,9 +12,9 @@ starting 10 m before the first bend so that the run is in the bends (each rig ru
 (``rider_joints=True``: legs and arms on their own joints, feet on the pedals by constraint
 rows) pedalling 200 W through its legs (``JointedPedalling``) at 1 ms, rolling without slip,
 against a bare ``World.step`` of its skeleton; it runs ``JOINTED_SECONDS`` (it is not
-balanced: it falls after about 1.7 s). The bends rig is stepped by its compiled step
-(``workbench.control.rig_step``: one compiled call a step for all its loads) and, on the
-next line, load by load as any other rig is (``Simulation(fused_step=False)``); ``--loads``
+balanced: it falls after about 1.7 s). The flat-road and bends rigs are stepped by their
+compiled step (``workbench.control.rig_step``: one compiled call a step for all the loads)
+and, on the next line each, load by load (``Simulation(fused_step=False)``); ``--loads``
 times the load-by-load path (the compiled step has no loads to time). Issue 12 asks 50x real time on the bends course and
 10x real time for the jointed rider at 1 ms. ``--clock cpu`` times with this thread's CPU time
 (``time.thread_time``) instead of the wall clock: on a shared machine it leaves out the
@@ -99,8 +99,10 @@ def run(simulation: Simulation, duration: float) -> None:
     simulation.step(round(duration / simulation.plant.dt))
 
 
-def straight_rig(seconds: float) -> Callable[[], None]:
-    rig = road_rig("benchmark", seconds, power=200.0, dt=DT, speed=SPEED)
+def straight_rig(seconds: float, fused: bool = True) -> Callable[[], None]:
+    rig = road_rig("benchmark", seconds, fused, power=200.0, dt=DT, speed=SPEED)
+    if fused and rig.fused is None:
+        raise SystemExit("the flat-road rig is not fused")
     return lambda: run(rig, duration=seconds)
 
 
@@ -203,6 +205,8 @@ def main() -> None:
                           args.repeats) / course_steps * 1e6
     tyres = best_of(lambda: tyres_only(steps), args.repeats) / steps * 1e6
     straight = best_of(lambda: straight_rig(args.seconds), args.repeats) / steps * 1e6
+    straight_loads = best_of(lambda: straight_rig(args.seconds, fused=False),
+                             args.repeats) / steps * 1e6
     course = best_of(lambda: course_rig(args.seconds), args.repeats) / course_steps * 1e6
     per_load = best_of(lambda: course_rig(args.seconds, fused=False),
                        args.repeats) / course_steps * 1e6
@@ -218,6 +222,7 @@ def main() -> None:
     print(line("bare World.step, tyre skeleton", bare, bare, DT))
     print(line("tyre plant, tyre load only", tyres, bare, DT))
     print(line("road rig, flat road", straight, bare, DT))
+    print(line("  the same, load by load", straight_loads, bare, DT))
     print(line("road rig, bends course", course, bare_course, COURSE_DT))
     print(line("  the same, load by load", per_load, bare_course, COURSE_DT))
     print(line("bare World.step, jointed rider", bare_rider, bare_rider, JOINTED_DT))

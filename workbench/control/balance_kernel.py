@@ -24,6 +24,7 @@ torque is the loads' to the bit.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit, types
@@ -41,6 +42,19 @@ BEFORE, SERVO, RELEASED = 0, 1, 2
 """Entries of the steering constants: 2.0 as data (Python's ``v**2`` is the C library's
 pow), the linear model's g, K0 and K2 (Meijaard 2007, eq. 1), the step's start, angle
 (rad, world sign), rise and end (start + rise + hold)."""
+
+
+def balance_arrays(balance: Any, step_steer: Any = None
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """The kernel's data of a ``BalanceController`` and, if any, a ``StepSteerLoad``: the
+    design speeds, the gains (4, speeds) and the steering constants (``TWO`` ... ``END``)."""
+    m = balance.matrices
+    timing = (0.0,) * 4 if step_steer is None else (
+        step_steer.servo.start, step_steer.servo.angle, step_steer.servo.rise,
+        step_steer.end)
+    constants = np.array([2.0, m.g, *np.ravel(m.K0), *np.ravel(m.K2), *timing], dtype=float)
+    return (np.array(balance.speeds, dtype=float),
+            np.ascontiguousarray(balance.gain_table.T, dtype=float), constants)
 
 
 @intrinsic

@@ -241,14 +241,8 @@ class FusedRigStep:
         if self.follower is not None:
             return {k.F_BALANCE_SPEEDS: np.zeros(1), k.F_BALANCE_GAINS: np.zeros((4, 1)),
                     k.F_STEERING: np.zeros(b.END + 1)}
-        balance, step = self.balance, self.step_steer
-        m = balance.matrices
-        timing = (0.0,) * 4 if step is None else (step.servo.start, step.servo.angle,
-                                                   step.servo.rise, step.end)
-        constants = np.array([2.0, m.g, *np.ravel(m.K0), *np.ravel(m.K2), *timing],
-                             dtype=float)
-        return {k.F_BALANCE_SPEEDS: np.array(balance.speeds, dtype=float),
-                k.F_BALANCE_GAINS: np.ascontiguousarray(balance.gain_table.T),
+        speeds, gains, constants = b.balance_arrays(self.balance, self.step_steer)
+        return {k.F_BALANCE_SPEEDS: speeds, k.F_BALANCE_GAINS: gains,
                 k.F_STEERING: constants}
 
     def _parameters(self) -> tuple[Any, ...]:
