@@ -18,9 +18,10 @@ and, on the next line each, load by load (``Simulation(fused_step=False)``); ``-
 times the load-by-load path (the compiled step has no loads to time). Issue 12 asks 50x real time on the bends course and
 10x real time for the jointed rider at 1 ms. ``--clock cpu`` times with this thread's CPU time
 (``time.thread_time``) instead of the wall clock: on a shared machine it leaves out the
-moments the process waits for a core. Building (LQR designs,
-course, the follower's designs for the speeds and leans of the ride) is not timed; each
-figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared machine).
+moments the process waits for a core. Building (LQR designs, the balance's gains
+included, course, the follower's designs for the speeds and leans of the ride) is not
+timed; each figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared
+machine).
 Prints microseconds per step, each as a ratio to the bare step, and how much faster than real
 time each runs; ``--loads`` adds where a bends step's time goes (each load's ``apply`` and
 the plant's own step and status check, timed around the calls, and the part of the loads'
@@ -103,6 +104,9 @@ def straight_rig(seconds: float, fused: bool = True) -> Callable[[], None]:
     rig = road_rig("benchmark", seconds, fused, power=200.0, dt=DT, speed=SPEED)
     if fused and rig.fused is None:
         raise SystemExit("the flat-road rig is not fused")
+    # The balance's gains are designed on first use (51 Riccati solves, about 0.9 s):
+    # before the clock starts, as the fused step's build does.
+    rig.rig.balance.gain_table.sum()
     return lambda: run(rig, duration=seconds)
 
 
