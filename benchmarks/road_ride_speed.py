@@ -8,7 +8,9 @@ skeleton (no loads, no constraint solve: the floor of this design), the tyre pla
 the tyre load, the road rig on a flat road at ``DT`` (tyres, drag, gears, power input, LQR
 balance) and the rig with the turn follower on the 30 m bends course at ``COURSE_DT``,
 starting 10 m before the first bend so that the run is in the bends (each rig runs the
-``--seconds`` asked: the scenario's duration is set to it). Then road59's jointed rider
+``--seconds`` asked: the scenario's duration is set to it), and the browser's Free ride and
+Step steer (road59 with its rider on tyres at 1 ms, balanced by the upright LQR; the step
+steer's servo from 1 s) against a bare ``World.step`` of road59's tyre skeleton. Then road59's jointed rider
 (``rider_joints=True``: legs and arms on their own joints, feet on the pedals by constraint
 rows) pedalling 200 W through its legs (``JointedPedalling``) at 1 ms, rolling without slip,
 against a bare ``World.step`` of its skeleton; it runs ``JOINTED_SECONDS`` (it is not
@@ -40,7 +42,10 @@ from typing import Any, Callable
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from workbench.components.drag import Wind
 from workbench.course.builders import bends_course
+from workbench.model.files import load_model
+from workbench.scenario import library
 from workbench.experiments.road_rides import COURSE_DT, road_scenario
 from workbench.scenario.simulation import Simulation
 from workbench.loads.jointed_pedalling import JointedPedalling
@@ -51,6 +56,8 @@ DT = COURSE_DT
 SPEED = 9.0
 JOINTED_DT = 0.001
 JOINTED_SECONDS = 1.0
+BROWSER_DT = 0.001
+BROWSER_RIDES = ("Free ride", "Step steer")
 
 
 CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
@@ -121,6 +128,27 @@ def bends_rig(seconds: float, fused: bool = True) -> Simulation:
 def course_rig(seconds: float, fused: bool = True) -> Callable[[], None]:
     rig = bends_rig(seconds, fused)
     return lambda: run(rig, duration=seconds)
+
+
+def browser_ride(name: str, seconds: float, fused: bool = True) -> Callable[[], None]:
+    """The browser's Free ride or Step steer as the GUI builds it (``scenario.library`` on
+    road59 at ``BROWSER_DT``, 5 m/s, 150 W, 3 m/s of wind from 60 deg); the step steer's
+    servo acts from 1 s to 1.1 s."""
+    ride = library.step_steer if name == "Step steer" else library.free_ride
+    scenario = ride(load_model("road59"), speed=5.0, power=150.0, cda=0.32,
+                    wind=Wind.constant(3.0, 60.0), dt=BROWSER_DT, duration=seconds)
+    simulation = Simulation(scenario, fused_step=fused)
+    if fused and simulation.fused is None:
+        raise SystemExit(f"the browser's {name} is not fused")
+    simulation.rig.balance.gain_table.sum()  # designed before the clock starts
+    return lambda: run(simulation, duration=seconds)
+
+
+def road59_skeleton() -> Any:
+    """road59's tyre plant at ``BROWSER_DT``, reset at 5 m/s."""
+    plant = build_plant("road59", contact="tyre", dt=BROWSER_DT)
+    plant.reset(speed=5.0, roll_rate=0.5)
+    return plant
 
 
 def jointed_rider(steps: int) -> Callable[[], None]:
@@ -214,6 +242,12 @@ def main() -> None:
     course = best_of(lambda: course_rig(args.seconds), args.repeats) / course_steps * 1e6
     per_load = best_of(lambda: course_rig(args.seconds, fused=False),
                        args.repeats) / course_steps * 1e6
+    browser_steps = round(args.seconds / BROWSER_DT)
+    bare_browser = best_of(bare_world(browser_steps, road59_skeleton),
+                           args.repeats) / browser_steps * 1e6
+    browser = {(name, fused): best_of(lambda: browser_ride(name, args.seconds, fused),
+                                      args.repeats) / browser_steps * 1e6
+               for name in BROWSER_RIDES for fused in (True, False)}
     jointed_steps = round(JOINTED_SECONDS / JOINTED_DT)
     bare_rider = best_of(bare_world(jointed_steps, jointed_skeleton),
                          args.repeats) / jointed_steps * 1e6
@@ -229,6 +263,12 @@ def main() -> None:
     print(line("  the same, load by load", straight_loads, bare, DT))
     print(line("road rig, bends course", course, bare_course, COURSE_DT))
     print(line("  the same, load by load", per_load, bare_course, COURSE_DT))
+    print(line("bare World.step, road59 tyre plant", bare_browser, bare_browser, BROWSER_DT))
+    for name in BROWSER_RIDES:
+        print(line(f"browser's {name}, road59", browser[name, True], bare_browser,
+                   BROWSER_DT))
+        print(line("  the same, load by load", browser[name, False], bare_browser,
+                   BROWSER_DT))
     print(line("bare World.step, jointed rider", bare_rider, bare_rider, JOINTED_DT))
     print(line("jointed rider pedalling, rolling", rider, bare_rider, JOINTED_DT))
     if args.loads:
