@@ -18,7 +18,9 @@ meter), so the forces are those loads' to the bit:
   state moves: the caller asks the follower and calls again with the weights given);
 - drag F = -1/2 rho CdA |V_a| V_a at the centre of pressure (``AerodynamicLoad``, paper
   §5.3), crank torque P / max(omega, omega_min) (``PowerInput``, paper §4.4), the
-  follower's torque (``turn_blend.follower_torque``), the tyres (``loads.tyre_kernel.
+  follower's torque (``turn_blend.follower_torque``) or, without the follower, the
+  upright balance's or the step steer's (``balance_kernel``: no track, no schedule), the
+  corner braking (``braking_kernel``), the tyres (``loads.tyre_kernel.
   tyre_pair``, paper §6) and the wrenches' generalised forces J_w^T M + J_v^T F summed per
   body node in the order the loads pushed (``plant.body_forces``);
 - with ``CHECK``, first the plant's status check of the state (``BicyclePlant.

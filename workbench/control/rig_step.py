@@ -1,16 +1,20 @@
 """The road rig's step as one compiled call: ``FusedRigStep`` steps a tyre plant whose loads
 are all of the kinds ``rig_kernel`` knows (the tyre load, drag with a steady wind, a steady
-power input, the gears, the turn follower and the energy meter, on a flat road) through
-``BicyclePlant.step_driven``, one ``rig_kernel.rig_step`` call a step, instead of each
-load's ``apply``.
+power input, the gears, the steering, corner braking and the energy meter, on a flat road
+or a course's) through ``BicyclePlant.step_driven``, one ``rig_kernel.rig_step`` call a
+step, instead of each load's ``apply``. The steering is the turn follower, the upright
+balance (``BalanceController``) or a step steer from that balance back to it
+(``StepSteerLoad``: ``balance_kernel``), as the browser's Time trial, Free ride and Step
+steer ride.
 
 The loads stay the source of truth: their parameters and states are read into the kernel's
 buffers (``RigData``) at the start of every ``step(n)`` and their readouts (forces, powers,
 lag states, distances, the follower's track point and torque, the energy account) written
 back at its end. ``FusedRigStep.for_loads`` returns None for any other rig (a user's
-load, another controller, a course with hills, a wind or power that varies), which the run
-loop then steps load by load; ``applies`` tells whether the plant still carries exactly
-those loads with steady wind and power.
+load, another controller, a wind or power that varies), which the run loop then steps load
+by load; ``applies(n)`` tells whether the plant still carries exactly those loads with
+steady wind and power (pushes idle in the next ``n`` steps aside: a push at work hands the
+rig to the loads while it acts).
 
 The physics is the per-load path's, operation for operation (``rig_kernel``); the gears
 run in Python before each kernel call (``GearShifting.shift_for``), the follower's
