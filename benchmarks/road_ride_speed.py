@@ -44,13 +44,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from workbench.components.drag import Wind
 from workbench.course.builders import bends_course
-from workbench.model.files import load_model
-from workbench.scenario import library
 from workbench.experiments.road_rides import COURSE_DT, road_scenario
-from workbench.scenario.simulation import Simulation
 from workbench.loads.jointed_pedalling import JointedPedalling
 from workbench.loads.tyres import TyreContactLoad
+from workbench.model.files import load_model
 from workbench.plant import build_plant
+from workbench.scenario import library
+from workbench.scenario.simulation import Simulation
 
 DT = COURSE_DT
 SPEED = 9.0
@@ -245,9 +245,12 @@ def main() -> None:
     browser_steps = round(args.seconds / BROWSER_DT)
     bare_browser = best_of(bare_world(browser_steps, road59_skeleton),
                            args.repeats) / browser_steps * 1e6
-    browser = {(name, fused): best_of(lambda: browser_ride(name, args.seconds, fused),
-                                      args.repeats) / browser_steps * 1e6
-               for name in BROWSER_RIDES for fused in (True, False)}
+    browser: dict[tuple[str, bool], float] = {}
+    for name in BROWSER_RIDES:
+        for fused in (True, False):
+            browser[name, fused] = best_of(
+                lambda name=name, fused=fused: browser_ride(name, args.seconds, fused),
+                args.repeats) / browser_steps * 1e6
     jointed_steps = round(JOINTED_SECONDS / JOINTED_DT)
     bare_rider = best_of(bare_world(jointed_steps, jointed_skeleton),
                          args.repeats) / jointed_steps * 1e6

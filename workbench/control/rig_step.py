@@ -33,14 +33,14 @@ from ..components.drag import AerodynamicLoad
 from ..components.drivetrain import GearShifting
 from ..components.tyre_kernel import FORCE_FIELDS
 from ..core.errors import ModelError
+from ..loads.step_steer import PHASES, StepSteerLoad
+from ..loads.timed import LateralPush
 from ..loads.tyres import TyreContactLoad
 from ..plant.contact_kernel import WIDTH
 from ..plant.course_kernel import road_array
 from ..plant.plant import SIN_FALL_ROLL, TYRE_PENETRATION_LIMIT
 from ..plant.road_surface import CourseRoad, FlatRoad
-from ..loads.step_steer import PHASES, StepSteerLoad
-from ..loads.timed import LateralPush
-from . import balance_kernel as b
+from . import balance_kernel as bk
 from . import rig_kernel as k
 from .braking import FRONT_SHARE, CornerBraking
 from .controllers import BalanceController, PowerInput
@@ -98,7 +98,7 @@ class FusedRigStep:
             steering.steering if self.step_steer is not None else
             steering.balance if self.follower is not None else steering)
         self.mode = (k.FOLLOWER if self.follower is not None else
-                     b.STEP_STEER if self.step_steer is not None else b.BALANCE)
+                     bk.STEP_STEER if self.step_steer is not None else bk.BALANCE)
         self.loads = [load for load in (aero, gears, power, steering, braking, tyres, meter)
                       if load is not None]
         """The plant's loads, in their order, that this step stands for."""
@@ -237,15 +237,15 @@ class FusedRigStep:
         return dict(zip(slots, (
             follower.preview_times, track.x, track.y, track.segment[:, 0],
             track.segment[:, 1], track.segment_length2, track.distance, track.heading,
-            track.curvature, follower.speeds, follower.accelerations)))
+            track.curvature, follower.speeds, follower.accelerations), strict=True))
 
     def _balance_floats(self) -> dict[int, NDArray[np.float64]]:
         """The balance's design speeds, gains (4, speeds) and linear model, the step's
         timing (``balance_kernel``; one zero each with the follower)."""
         if self.follower is not None:
             return {k.F_BALANCE_SPEEDS: np.zeros(1), k.F_BALANCE_GAINS: np.zeros((4, 1)),
-                    k.F_STEERING: np.zeros(b.END + 1)}
-        speeds, gains, constants = b.balance_arrays(self.balance, self.step_steer)
+                    k.F_STEERING: np.zeros(bk.END + 1)}
+        speeds, gains, constants = bk.balance_arrays(self.balance, self.step_steer)
         return {k.F_BALANCE_SPEEDS: speeds, k.F_BALANCE_GAINS: gains,
                 k.F_STEERING: constants}
 
