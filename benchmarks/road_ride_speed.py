@@ -8,19 +8,22 @@ skeleton (no loads, no constraint solve: the floor of this design), the tyre pla
 the tyre load, the road rig on a flat road at ``DT`` (tyres, drag, gears, power input, LQR
 balance) and the rig with the turn follower on the 30 m bends course at ``COURSE_DT``,
 starting 10 m before the first bend so that the run is in the bends (each rig runs the
-``--seconds`` asked: the scenario's duration is set to it). Then road59's jointed rider
+``--seconds`` asked: the scenario's duration is set to it), and the browser's Free ride and
+Step steer (road59 with its rider on tyres at 1 ms, balanced by the upright LQR; the step
+steer's servo from 1 s) against a bare ``World.step`` of road59's tyre skeleton. Then road59's jointed rider
 (``rider_joints=True``: legs and arms on their own joints, feet on the pedals by constraint
 rows) pedalling 200 W through its legs (``JointedPedalling``) at 1 ms, rolling without slip,
 against a bare ``World.step`` of its skeleton; it runs ``JOINTED_SECONDS`` (it is not
-balanced: it falls after about 1.7 s). The bends rig is stepped by its compiled step
-(``workbench.control.rig_step``: one compiled call a step for all its loads) and, on the
-next line, load by load as any other rig is (``Simulation(fused_step=False)``); ``--loads``
+balanced: it falls after about 1.7 s). The flat-road and bends rigs are stepped by their
+compiled step (``workbench.control.rig_step``: one compiled call a step for all the loads)
+and, on the next line each, load by load (``Simulation(fused_step=False)``); ``--loads``
 times the load-by-load path (the compiled step has no loads to time). Issue 12 asks 50x real time on the bends course and
 10x real time for the jointed rider at 1 ms. ``--clock cpu`` times with this thread's CPU time
 (``time.thread_time``) instead of the wall clock: on a shared machine it leaves out the
-moments the process waits for a core. Building (LQR designs,
-course, the follower's designs for the speeds and leans of the ride) is not timed; each
-figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared machine).
+moments the process waits for a core. Building (LQR designs, the balance's gains
+included, course, the follower's designs for the speeds and leans of the ride) is not
+timed; each figure is the smallest of ``--repeats`` runs (the least disturbed, on a shared
+machine).
 Prints microseconds per step, each as a ratio to the bare step, and how much faster than real
 time each runs; ``--loads`` adds where a bends step's time goes (each load's ``apply`` and
 the plant's own step and status check, timed around the calls, and the part of the loads'
@@ -39,17 +42,22 @@ from typing import Any, Callable
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from workbench.components.drag import Wind
 from workbench.course.builders import bends_course
 from workbench.experiments.road_rides import COURSE_DT, road_scenario
-from workbench.scenario.simulation import Simulation
 from workbench.loads.jointed_pedalling import JointedPedalling
 from workbench.loads.tyres import TyreContactLoad
+from workbench.model.files import load_model
 from workbench.plant import build_plant
+from workbench.scenario import library
+from workbench.scenario.simulation import Simulation
 
 DT = COURSE_DT
 SPEED = 9.0
 JOINTED_DT = 0.001
 JOINTED_SECONDS = 1.0
+BROWSER_DT = 0.001
+BROWSER_RIDES = ("Free ride", "Step steer")
 
 
 CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
@@ -99,8 +107,13 @@ def run(simulation: Simulation, duration: float) -> None:
     simulation.step(round(duration / simulation.plant.dt))
 
 
-def straight_rig(seconds: float) -> Callable[[], None]:
-    rig = road_rig("benchmark", seconds, power=200.0, dt=DT, speed=SPEED)
+def straight_rig(seconds: float, fused: bool = True) -> Callable[[], None]:
+    rig = road_rig("benchmark", seconds, fused, power=200.0, dt=DT, speed=SPEED)
+    if fused and rig.fused is None:
+        raise SystemExit("the flat-road rig is not fused")
+    # The balance's gains are designed on first use (51 Riccati solves, about 0.9 s):
+    # before the clock starts, as the fused step's build does.
+    rig.rig.balance.gain_table.sum()
     return lambda: run(rig, duration=seconds)
 
 
@@ -115,6 +128,27 @@ def bends_rig(seconds: float, fused: bool = True) -> Simulation:
 def course_rig(seconds: float, fused: bool = True) -> Callable[[], None]:
     rig = bends_rig(seconds, fused)
     return lambda: run(rig, duration=seconds)
+
+
+def browser_ride(name: str, seconds: float, fused: bool = True) -> Callable[[], None]:
+    """The browser's Free ride or Step steer as the GUI builds it (``scenario.library`` on
+    road59 at ``BROWSER_DT``, 5 m/s, 150 W, 3 m/s of wind from 60 deg); the step steer's
+    servo acts from 1 s to 1.1 s."""
+    ride = library.step_steer if name == "Step steer" else library.free_ride
+    scenario = ride(load_model("road59"), speed=5.0, power=150.0, cda=0.32,
+                    wind=Wind.constant(3.0, 60.0), dt=BROWSER_DT, duration=seconds)
+    simulation = Simulation(scenario, fused_step=fused)
+    if fused and simulation.fused is None:
+        raise SystemExit(f"the browser's {name} is not fused")
+    simulation.rig.balance.gain_table.sum()  # designed before the clock starts
+    return lambda: run(simulation, duration=seconds)
+
+
+def road59_skeleton() -> Any:
+    """road59's tyre plant at ``BROWSER_DT``, reset at 5 m/s."""
+    plant = build_plant("road59", contact="tyre", dt=BROWSER_DT)
+    plant.reset(speed=5.0, roll_rate=0.5)
+    return plant
 
 
 def jointed_rider(steps: int) -> Callable[[], None]:
@@ -203,9 +237,20 @@ def main() -> None:
                           args.repeats) / course_steps * 1e6
     tyres = best_of(lambda: tyres_only(steps), args.repeats) / steps * 1e6
     straight = best_of(lambda: straight_rig(args.seconds), args.repeats) / steps * 1e6
+    straight_loads = best_of(lambda: straight_rig(args.seconds, fused=False),
+                             args.repeats) / steps * 1e6
     course = best_of(lambda: course_rig(args.seconds), args.repeats) / course_steps * 1e6
     per_load = best_of(lambda: course_rig(args.seconds, fused=False),
                        args.repeats) / course_steps * 1e6
+    browser_steps = round(args.seconds / BROWSER_DT)
+    bare_browser = best_of(bare_world(browser_steps, road59_skeleton),
+                           args.repeats) / browser_steps * 1e6
+    browser: dict[tuple[str, bool], float] = {}
+    for name in BROWSER_RIDES:
+        for fused in (True, False):
+            browser[name, fused] = best_of(
+                lambda name=name, fused=fused: browser_ride(name, args.seconds, fused),
+                args.repeats) / browser_steps * 1e6
     jointed_steps = round(JOINTED_SECONDS / JOINTED_DT)
     bare_rider = best_of(bare_world(jointed_steps, jointed_skeleton),
                          args.repeats) / jointed_steps * 1e6
@@ -218,8 +263,15 @@ def main() -> None:
     print(line("bare World.step, tyre skeleton", bare, bare, DT))
     print(line("tyre plant, tyre load only", tyres, bare, DT))
     print(line("road rig, flat road", straight, bare, DT))
+    print(line("  the same, load by load", straight_loads, bare, DT))
     print(line("road rig, bends course", course, bare_course, COURSE_DT))
     print(line("  the same, load by load", per_load, bare_course, COURSE_DT))
+    print(line("bare World.step, road59 tyre plant", bare_browser, bare_browser, BROWSER_DT))
+    for name in BROWSER_RIDES:
+        print(line(f"browser's {name}, road59", browser[name, True], bare_browser,
+                   BROWSER_DT))
+        print(line("  the same, load by load", browser[name, False], bare_browser,
+                   BROWSER_DT))
     print(line("bare World.step, jointed rider", bare_rider, bare_rider, JOINTED_DT))
     print(line("jointed rider pedalling, rolling", rider, bare_rider, JOINTED_DT))
     if args.loads:
