@@ -28,6 +28,7 @@ import dartpy
 import numpy as np
 import scipy
 
+from ..core.paths import user_cache_dir
 from ..linearisation.steady_turn import SteadyTurn
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
@@ -37,15 +38,6 @@ TURN_FIELDS = ("speed", "curvature", "steer_torque", "hub_torque", "yaw_rate",
 """``SteadyTurn``'s float fields (its ``state`` is an array of its own)."""
 MISSING = object()
 """What ``load`` returns for a node not on disk."""
-
-
-def cache_dir() -> Path | None:
-    """The cache folder (module docstring), or None when ``WORKBENCH_CACHE_DIR=off``."""
-    chosen = os.environ.get("WORKBENCH_CACHE_DIR")
-    if chosen:
-        return None if chosen.lower() == "off" else Path(chosen)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "workbench"
 
 
 @functools.cache
@@ -67,7 +59,7 @@ class DesignStore:
     keeps nothing."""
 
     def __init__(self, design_key: str | None) -> None:
-        root = cache_dir()
+        root = user_cache_dir()
         self.folder: Path | None = None
         if design_key is not None and root is not None:
             key = hashlib.sha256(f"{design_key}:{code_fingerprint()}".encode()).hexdigest()
