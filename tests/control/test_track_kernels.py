@@ -52,7 +52,7 @@ def test_blend_responses_are_the_stacked_products():
     track_s = np.cumsum(rng.uniform(0.1, 1.5, 300))
     track_k = rng.normal(size=300) * 0.03
     times = np.arange(0.0, 1.5001, 0.02)
-    for speed in (0.0, 4.0, 15.0):
+    for speed in (-2.0, 0.0, 4.0, 15.0):  # backwards too: the walk restarts from 0
         for distance in (-3.0, 10.0, float(track_s[-1]) - 5.0):
             stack = rng.normal(size=(4, 17 + 3 + times.size))
             state = rng.normal(size=17)

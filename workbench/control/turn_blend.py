@@ -22,6 +22,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from .track_search import node_below
+
 
 @njit(cache=True)
 def interp_forward(xp: NDArray[np.float64], fp: NDArray[np.float64], x: float, start: int
@@ -61,7 +63,7 @@ def blend_responses(stack: NDArray[np.float64], state: NDArray[np.float64], head
     z[n] = heading_error
     z[n + 1] = lateral_offset
     z[n + 2] = integral
-    j = 0
+    j = node_below(track_distance, distance)  # the walk's own start, found by bisection
     for k in range(m):
         z[n + 3 + k], j = interp_forward(track_distance, track_curvature,
                                          distance + speed * preview_times[k], j)
