@@ -29,10 +29,6 @@ import importlib
 from types import ModuleType
 from typing import Any
 
-from .core.kernel_cache import use_kernel_cache
-
-use_kernel_cache()  # before any kernel module imports numba (core/kernel_cache.py)
-
 PUBLIC = {
     "BenchmarkParameters": ("workbench.model.benchmark", "BenchmarkParameters"),
     "EigenResult": ("workbench.reduced.whipple", "EigenResult"),

@@ -33,13 +33,12 @@ def run_python(code: str, **env: str) -> str:
                           capture_output=True, text=True, timeout=120).stdout.strip()
 
 
-def test_import_workbench_puts_the_compiled_kernels_in_the_fingerprinted_folder(
-        tmp_path: Path) -> None:
-    code = ("import os, numpy as np, workbench\n"
+def test_the_compiled_kernels_go_to_the_fingerprinted_folder(tmp_path: Path) -> None:
+    code = ("import numba, numpy as np\n"
             "from workbench.control.track_search import nearest_segment\n"
             "xs = np.array([0.0, 1.0]); ys = np.zeros(2)\n"
             "nearest_segment(0.5, 1.0, xs, ys, np.diff(xs), np.diff(ys), np.ones(1), 0, 0)\n"
-            "print(os.environ['NUMBA_CACHE_DIR'])")
+            "print(numba.config.CACHE_DIR)")
     folder = Path(run_python(code, WORKBENCH_CACHE_DIR=str(tmp_path)))
     assert folder == tmp_path / "numba" / kernel_fingerprint()
     assert any(folder.rglob("*nearest_segment*.nbi"))
@@ -47,6 +46,16 @@ def test_import_workbench_puts_the_compiled_kernels_in_the_fingerprinted_folder(
 
 def test_a_given_numba_cache_folder_or_the_cache_off_is_left_alone(tmp_path: Path) -> None:
     given = str(tmp_path / "mine")
-    code = "import os, workbench; print(os.environ.get('NUMBA_CACHE_DIR', 'unset'))"
+    code = ("import numba, workbench.core.kernel_cache\n"
+            "print(numba.config.CACHE_DIR or 'numba default')")
     assert run_python(code, NUMBA_CACHE_DIR=given) == given
-    assert run_python(code, WORKBENCH_CACHE_DIR="off") == "unset"
+    assert run_python(code, WORKBENCH_CACHE_DIR="off") == "numba default"
+
+
+def test_every_kernel_module_takes_njit_from_the_kernel_cache() -> None:
+    """No module imports numba's njit itself (its kernels would miss the cache folder)."""
+    package = REPO / "workbench"
+    offenders = [str(path.relative_to(package)) for path in package.rglob("*.py")
+                 if "from numba import njit" in path.read_text()
+                 and path.name != "kernel_cache.py"]
+    assert offenders == []

@@ -70,8 +70,9 @@ def test_every_lesson_sets_up_its_scenario_model_and_settings(bench):
         errors = len(bench.shared.errors)
         tab.open(name)
         if lesson.scenario == "Time trial":
-            wait_for(lambda: len(bench.shared.errors) > errors)
-            assert "course" in bench.shared.errors[-1]
+            # Any later message may follow it (the stand-in plant cannot draw a tyre
+            # lesson's rig, and that message can come late while kernels compile).
+            wait_for(lambda: any("course" in e for e in bench.shared.errors[errors:]))
             continue
         wait_for(lambda: bench.simulation.settings.scenario == lesson.scenario)
         wait_for(lambda: bench.shared.controls.scenario.value == lesson.scenario)  # the menu

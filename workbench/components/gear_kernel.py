@@ -20,8 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
+
+from ..core.kernel_cache import njit
 
 (TIME, DT, CADENCE, INDEX, RATE, LAST_SHIFT, HAS_PREVIOUS, PREVIOUS_TIME, PREVIOUS_WHEEL,
  SETTLE, LEAD, TAU, LOW, HIGH, COUNT, SHIFTED, FROM_INDEX, RATIOS) = range(18)

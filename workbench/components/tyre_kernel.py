@@ -17,9 +17,9 @@ import math
 from dataclasses import fields
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 from .tyre import TyreForces, TyreParameters
 
 PARAMETERS = tuple(f.name for f in fields(TyreParameters))

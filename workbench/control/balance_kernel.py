@@ -27,10 +27,11 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit, types
+from numba import types
 from numba.extending import intrinsic
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 from ..loads.step_steer import SERVO_DAMPING, SERVO_STIFFNESS
 
 BALANCE, STEP_STEER = 1, 2

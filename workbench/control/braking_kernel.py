@@ -13,9 +13,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 from .track_search import node_below, project_window
 from .turn_blend import interp_forward
 

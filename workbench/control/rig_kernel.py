@@ -37,10 +37,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from ..components.gear_kernel import COUNT, INDEX, RATIOS, shift_for
+from ..core.kernel_cache import njit
 from ..loads.tyre_kernel import (
     COUPLE_POWER,
     ROLLING_POWER,

@@ -21,9 +21,9 @@ from typing import Any
 import numpy as np
 import trimesh
 import viser
-from numba import njit
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 from ..model.bodies import RigidBody
 from ..model.files import Model
 from ..model.inertia import uniform_ellipsoid_semi_axes

@@ -17,10 +17,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from ..components.tyre_kernel import tyre_forces_into
+from ..core.kernel_cache import njit
 
 ROLLING_POWER, SLIP_POWER, VERTICAL_POWER, COUPLE_POWER, LATERAL_SLIP, TOUCHING = range(6)
 """Columns of a wheel's row of ``outputs`` (``tyre_pair``); the wrench is in ``wrenches``."""

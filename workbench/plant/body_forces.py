@@ -18,8 +18,9 @@ calls of a few microseconds each.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
+
+from ..core.kernel_cache import njit
 
 
 @njit(cache=True)

@@ -23,11 +23,10 @@ from typing import Callable
 
 import dartpy as dart
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from ..core.errors import ModelError
-
+from ..core.kernel_cache import njit
 
 EXACT_MASS = 1e-12
 """Largest difference from DART's mass matrix, relative to its largest entry, for which the

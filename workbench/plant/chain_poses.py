@@ -22,9 +22,9 @@ import math
 
 import dartpy as dart
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 from .contact_kernel import WIDTH, flat_contact
 
 FREE, REVOLUTE, UNIVERSAL, BALL = 0, 1, 2, 3

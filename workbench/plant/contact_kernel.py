@@ -16,8 +16,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
+
+from ..core.kernel_cache import njit
 
 POINT, NORMAL, FORWARD, LATERAL, VELOCITY = 0, 3, 6, 9, 12
 """Columns of the 3-vectors of a contact row (each three wide): the contact point, the road

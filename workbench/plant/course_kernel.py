@@ -20,9 +20,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 from .contact import CONTACT_ITERATIONS
 from .contact_kernel import fill_contact_row
 

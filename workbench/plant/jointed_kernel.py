@@ -24,9 +24,9 @@ Python between them.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 from .body_reads import assemble_mass_matrix
 from .kkt import solve_tree_velocity_step
 from .rider_kernel import rider_velocity_rows

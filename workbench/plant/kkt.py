@@ -21,9 +21,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from ..core.kernel_cache import njit
 
 PIVOT_TOLERANCE = 1e-13
 """A Cholesky pivot at or below this fraction of its diagonal entry counts as zero (a

@@ -24,8 +24,9 @@ rounding (~1e-16 relative: J_p is formed here, not in DART).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
+
+from ..core.kernel_cache import njit
 
 
 @njit(cache=True)

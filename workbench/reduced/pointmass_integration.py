@@ -42,7 +42,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from ..core.kernel_cache import njit
 
 CONSTANT, TRACE, PROFILE = 0, 1, 2
 """Kinds of power input: a constant (W), a trace P(t), a profile P(x)."""
