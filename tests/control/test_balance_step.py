@@ -17,11 +17,12 @@ import pandas as pd
 import pytest
 
 from workbench.components.drag import Wind
-from workbench.control.balance_kernel import balance_arrays, balance_torque, euler_roll_rate
+from workbench.control.balance_kernel import balance_arrays, balance_torque
 from workbench.control.controllers import BalanceController
 from workbench.experiments.road_rides import COURSE_DT, road_scenario
 from workbench.loads.timed import LateralPush
 from workbench.model.files import load_model
+from workbench.plant.euler_kernel import euler_roll_rate
 from workbench.plant.rotations import euler_rate_matrix
 from workbench.scenario import library
 from workbench.scenario.simulation import Simulation
@@ -79,10 +80,12 @@ def _ride_side_by_side(fused: Simulation, loads: Simulation, *, single_steps: in
     assert dataclasses.asdict(ours.energy) == dataclasses.asdict(theirs.energy)
 
 
-def test_roll_rate_is_numpy_solve_to_the_bit() -> None:
-    """roll' of E^-1 omega as ``numpy.linalg.solve`` (OpenBLAS dgesv) gives it, the plant's
-    ``roll_rate``: random headings and leans, rates from 1e-3 to 10 rad/s, and the headings
-    where the pivot changes or ties."""
+def test_roll_rate_is_numpy_solve() -> None:
+    """roll' of E^-1 omega (``euler_kernel.euler_roll_rate``, the plant's ``roll_rate``)
+    against ``numpy.linalg.solve``: random headings and leans, rates from 1e-3 to 10 rad/s,
+    and the headings where the pivot changes or ties. Equal to the bit on the machine it was
+    written on (OpenBLAS's SkylakeX kernels); asserted to 4 units in the last place of the
+    rates' scale, since another machine's BLAS may round in another order."""
     rng = np.random.default_rng(3)
     yaws = np.concatenate([rng.uniform(-math.pi, math.pi, 20000),
                            [0.0, math.pi / 4, math.pi / 2, -3 * math.pi / 4, math.pi]])
@@ -90,23 +93,34 @@ def test_roll_rate_is_numpy_solve_to_the_bit() -> None:
         roll = float(rng.normal(0.0, 0.4))
         omega = rng.normal(0.0, 1.0, 3) * 10.0 ** rng.uniform(-3.0, 1.0)
         expected = np.linalg.solve(euler_rate_matrix(yaw, roll), omega)[1]
-        assert euler_roll_rate(yaw, roll, *omega.tolist()) == expected
+        got = euler_roll_rate(yaw, roll, *omega.tolist())
+        scale = float(np.max(np.abs(omega))) / abs(math.cos(roll))
+        assert abs(got - expected) <= 4 * np.spacing(scale), (yaw, roll, omega)
 
 
-def test_balance_torque_is_the_controller_to_the_bit() -> None:
-    """``BalanceController.world_torque`` (gains by np.interp, the 4-element dot, the
-    steady turn of a lean reference): random states at speeds below, on and between the
-    design nodes and beyond the last."""
+def test_balance_torque_is_the_benchmark_torque() -> None:
+    """``BalanceController.world_torque`` (the compiled ``balance_torque``: gains by
+    np.interp, the 4-element dot as fused multiply-adds, the steady turn of a lean
+    reference) against ``benchmark_torque``'s numpy arithmetic mapped to world axes:
+    random states at speeds below, on and between the design nodes and beyond the last, to
+    1e-12 of the torque's terms (equal to the bit where numpy's dot fuses as OpenBLAS's
+    ddot does)."""
     balance = BalanceController(load_model("benchmark").benchmark)
     speeds, gains, constants = balance_arrays(balance)
     rng = np.random.default_rng(4)
     tested = np.concatenate([rng.uniform(0.0, 28.0, 3000), balance.speeds, [0.5, 27.0]])
     for speed in tested.tolist():
-        state = (rng.normal(0.0, [0.1, 0.1, 0.5, 1.0]) * 10.0 ** rng.uniform(-3, 0)).tolist()
+        roll, steer, roll_rate, steer_rate = (
+            rng.normal(0.0, [0.1, 0.1, 0.5, 1.0]) * 10.0 ** rng.uniform(-3, 0)).tolist()
         balance.roll_reference = float(rng.choice([0.0, rng.normal(0.0, 0.2)]))
-        expected = balance.world_torque(speed, *state)
-        assert balance_torque(speed, *state, balance.roll_reference, speeds, gains,
-                              constants) == expected
+        numpy_path = -balance.benchmark_torque(speed, roll, -steer, roll_rate, -steer_rate,
+                                               balance.roll_reference)
+        compiled = balance.world_torque(speed, roll, steer, roll_rate, steer_rate)
+        assert compiled == balance_torque(speed, roll, steer, roll_rate, steer_rate,
+                                          balance.roll_reference, speeds, gains, constants)
+        terms = float(np.sum(np.abs(balance.gains(max(speed, balance.speeds[0])))
+                             * np.abs([roll, steer, roll_rate, steer_rate]))) + 1.0
+        assert abs(compiled - numpy_path) <= 1e-12 * terms
 
 
 @pytest.mark.parametrize("name", ["Free ride", "Step steer"])

@@ -3,17 +3,13 @@
 (``rig_kernel``): the per-load path's arithmetic, operation for operation, so the steer
 torque is the loads' to the bit.
 
-- The roll rate: roll' of e' = E^-1 omega, E = [[0, cos y, -sin y cos r], [0, sin y,
-  cos y cos r], [1, 0, sin r]] (``plant.rotations.euler_rate_matrix``). The per-load path
-  solves it by ``numpy.linalg.solve`` (LAPACK dgesv, OpenBLAS's getf2 and trsv): E's first
-  column pivots on its third row with zero multipliers, the second on the larger of
-  |sin y|, |cos y| (the first on a tie), the multiplier l = a * (1 / p), U_22 = b - l u,
-  the forward step y - l w and the back step w - u x_2 each one rounding (OpenBLAS's gemv
-  and axpy kernels fuse the multiply-add), x_2 = z / U_22, roll' = (w - u x_2) / p.
-  Checked against numpy on 200 000 random states (tests/control/test_balance_kernel.py).
+- The roll rate: ``plant.euler_kernel.euler_roll_rate`` (numpy.linalg.solve's arithmetic
+  on this machine), as the plant's ``roll_rate`` readout computes it.
 - The balance torque T = -(T_ss - K(v) . (x - x_ss)) in world sign (benchmark steer and
   steer rate negated), K(v) by ``numpy.interp`` on the design speeds (held beyond them,
-  v at least the first), the dot product as OpenBLAS's ddot (fused multiply-adds from 0),
+  v at least the first), the dot product as OpenBLAS's ddot (fused multiply-adds from 0;
+  ``BalanceController.world_torque`` calls ``balance_torque`` itself, so the two paths
+  agree on any machine),
   x_ss and T_ss the linear model's steady turn at the roll reference
   (``controllers.steady_turn``: (g K0 + v^2 K2) (roll, steer) = (0, T)).
 - The step steer's phases by the plant's time at the start of each step (to 1e-9 s), the
@@ -27,12 +23,11 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import types
-from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from ..core.kernel_cache import njit
 from ..loads.step_steer import SERVO_DAMPING, SERVO_STIFFNESS
+from ..plant.euler_kernel import euler_roll_rate, fused_multiply_add
 
 BALANCE, STEP_STEER = 1, 2
 """Steering modes of the kernel besides the turn follower (0)."""
@@ -56,32 +51,6 @@ def balance_arrays(balance: Any, step_steer: Any = None
     constants = np.array([2.0, m.g, *np.ravel(m.K0), *np.ravel(m.K2), *timing], dtype=float)
     return (np.array(balance.speeds, dtype=float),
             np.ascontiguousarray(balance.gain_table.T, dtype=float), constants)
-
-
-@intrinsic
-def fused_multiply_add(typingctx, a, b, c):  # type: ignore[no-untyped-def]
-    """a b + c rounded once (LLVM's fma: the CPU's instruction, or the C library's)."""
-    signature = types.float64(types.float64, types.float64, types.float64)
-
-    def codegen(context, builder, sig, args):  # type: ignore[no-untyped-def]
-        return builder.fma(*args)
-
-    return signature, codegen
-
-
-@njit(cache=True)
-def euler_roll_rate(yaw: float, roll: float, w0: float, w1: float, w2: float) -> float:
-    """roll' from the rear frame's world angular velocity omega = (w0, w1, w2): the roll
-    entry of E^-1 omega as numpy.linalg.solve computes it (module docstring)."""
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    cr = math.cos(roll)
-    pivot, other, u_pivot, u_other, y_pivot, y_other = sy, cy, cy * cr, -sy * cr, w1, w0
-    if abs(cy) > abs(sy):
-        pivot, other, u_pivot, u_other, y_pivot, y_other = cy, sy, -sy * cr, cy * cr, w0, w1
-    multiplier = other * (1.0 / pivot)
-    u22 = u_other - multiplier * u_pivot
-    x2 = fused_multiply_add(-multiplier, y_pivot, y_other) / u22
-    return fused_multiply_add(-u_pivot, x2, y_pivot) / pivot
 
 
 @njit(cache=True)

@@ -37,6 +37,7 @@ from ..core.errors import ModelError
 from ..core.frames import world_roll_steer_to_benchmark
 from ..model.benchmark import BenchmarkParameters
 from ..reduced.whipple import LinearMatrices, linear_matrices
+from .balance_kernel import balance_arrays, balance_torque
 from .track import Track, TrackPoint, wrap_angle
 
 DESIGN_SPEEDS = tuple(float(v) for v in np.arange(1.0, 26.01, 0.5))
@@ -135,16 +136,22 @@ class BalanceController:
         error = np.array([roll - roll_reference, steer - steer_ss, roll_rate, steer_rate])
         return torque_ss - float(self.gains(speed_for_gains) @ error)
 
+    @cached_property
+    def kernel_arrays(self) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                     NDArray[np.float64]]:
+        """The design speeds, gains (4, speeds) and constants ``balance_kernel`` takes."""
+        return balance_arrays(self)
+
     def world_torque(self, speed: float, roll: float, steer: float, roll_rate: float,
                      steer_rate: float) -> float:
-        """Steer torque (world sign, positive turning left) from world-frame readouts."""
-        roll_b, steer_b = world_roll_steer_to_benchmark(roll, steer)
-        _, steer_rate_b = world_roll_steer_to_benchmark(roll_rate, steer_rate)
-        torque_b = self.benchmark_torque(speed, float(roll_b), float(steer_b),
-                                         float(roll_rate), float(steer_rate_b),
-                                         self.roll_reference)
-        # A torque about an axis maps like the angle about it: steer flips sign.
-        return -torque_b
+        """Steer torque (world sign, positive turning left) from world-frame readouts:
+        ``benchmark_torque`` with roll and steer mapped to the benchmark's axes and the
+        torque back (a torque about an axis maps like the angle about it: steer flips sign),
+        computed by ``balance_kernel.balance_torque``, the compiled form the road rig's
+        one-call step uses, so that the two agree on any machine."""
+        speeds, gains, constants = self.kernel_arrays
+        return float(balance_torque(speed, roll, steer, roll_rate, steer_rate,
+                                    self.roll_reference, speeds, gains, constants))
 
     def apply(self, plant: Any) -> None:
         """Apply the balance steer torque for the coming step."""

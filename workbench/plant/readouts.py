@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..core.errors import ModelError
 from .body_forces import body_twist, three_floats
 from .contact_readouts import PlantContacts
+from .euler_kernel import euler_roll_rate
 from .road_surface import FlatRoad
 from .rotations import euler_rate_matrix, euler_rate_matrix_rate, yaw_roll_pitch
 from .state import COORDINATES, PlantState
@@ -287,8 +288,12 @@ class PlantReadouts(PlantContacts):
 
     @property
     def roll_rate(self) -> float:
-        """Rate of the roll angle (rad/s)."""
-        return float(self.euler_rates()[1])
+        """Rate of the roll angle (rad/s): roll' of E^-1 omega, by ``euler_kernel``'s
+        compiled solve (numpy.linalg.solve's arithmetic on this machine), which the road
+        rig's compiled step uses too."""
+        yaw, roll, _ = self._rear_frame_angles()
+        w0, w1, w2 = self.skeleton.getVelocities()[0:3].tolist()
+        return float(euler_roll_rate(yaw, roll, w0, w1, w2))
 
     @property
     def steer_rate(self) -> float:
