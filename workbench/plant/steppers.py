@@ -122,16 +122,21 @@ class FastStepper:
             info = solve_velocity_step(skel.getMassMatrix(), self.rows, self.target, force,
                                        skel.getCoriolisAndGravityForces(), qd, dt,
                                        self.factor, self.reduced, self.schur, self.solution)
-        solution = self.solution
+        self.finish_step(info, self.solution[n:] if dynamics.contact_rows else self.impulse)
+        return None
+
+    def finish_step(self, info: int, impulse: NDArray[np.float64] | None) -> None:
+        """End a step from its solve: raise where ``info`` reports a pivot that is not
+        positive, else keep ``impulse`` and set the velocities q'+ (``solution[:n]``) and
+        integrate the positions over ``dt``."""
         if info != 0:
             self.impulse = None
             raise np.linalg.LinAlgError(f"the mass matrix or the constraint rows' Schur "
                                         f"complement is not positive definite (pivot {info})")
-        if dynamics.contact_rows:
-            self.impulse = solution[n:]
-        skel.setVelocities(solution[:n])
-        skel.integratePositions(dt)
-        return None
+        self.impulse = impulse
+        skel = self.dynamics.skeleton
+        skel.setVelocities(self.solution[:self.dynamics.n])
+        skel.integratePositions(self.dt)
 
     def update_contact_forces(self) -> None:
         """Put the last step's contact impulses / dt into ``dynamics.contact_force``."""
@@ -176,9 +181,8 @@ class JointedStepper(FastStepper):
         self.row_data = (BAUMGARTE_RATE, rider.row_tables, rider.n_rows, self.drive)
         self.rider_data = (ANKLE_BREAKS, ANKLE_COEFFICIENTS, self.points,
                            self.point_jacobians, dynamics.tau)
-        self.velocity = self.solution[:dynamics.n]
         self.impulses = self.solution[dynamics.n:]
-        """Views of ``solution``: q'+ and the constraint impulses L."""
+        """The constraint impulses L (a view of ``solution``, after q'+)."""
         self.solve_data = (dt, self.rows, self.target, self.factor, self.reduced,
                            self.schur, self.solution, self.out)
 
@@ -196,13 +200,7 @@ class JointedStepper(FastStepper):
             self.transmission.gear_ratio(), dynamics.positions(), *self.rider_data,
             skel.getCoriolisAndGravityForces(), dynamics.velocities(), *self.solve_data)
         self.drift = float(self.out[0])
-        if info != 0:
-            self.impulse = None
-            raise np.linalg.LinAlgError(f"the mass matrix or the constraint rows' Schur "
-                                        f"complement is not positive definite (pivot {info})")
-        self.impulse = self.impulses
-        skel.setVelocities(self.velocity)
-        skel.integratePositions(self.dt)
+        self.finish_step(info, self.impulses)
         return None
 
 
@@ -234,9 +232,8 @@ class RollingStepper(FastStepper):
                       if transmission is not None else np.array([-1, -1], dtype=np.int64))
         self.world = dart.dynamics.Frame.World()
         self.out = np.zeros(1)
-        self.velocity = self.solution[:dynamics.n]
         self.impulses = self.solution[dynamics.n:]
-        """Views of ``solution``: q'+ and the constraint impulses L."""
+        """The constraint impulses L (a view of ``solution``, after q'+)."""
         self.solve_data = (dt, self.rows, self.target, self.factor, self.reduced,
                            self.schur, self.solution, self.out)
 
@@ -262,13 +259,7 @@ class RollingStepper(FastStepper):
             dynamics.tau, skel.getCoriolisAndGravityForces(), dynamics.velocities(),
             *self.solve_data)
         self.drift = float(self.out[0])
-        if info != 0:
-            self.impulse = None
-            raise np.linalg.LinAlgError(f"the mass matrix or the constraint rows' Schur "
-                                        f"complement is not positive definite (pivot {info})")
-        self.impulse = self.impulses
-        skel.setVelocities(self.velocity)
-        skel.integratePositions(self.dt)
+        self.finish_step(info, self.impulses)
         return None
 
 
